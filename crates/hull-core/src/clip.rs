@@ -69,7 +69,9 @@ impl<T: Real> SubmergedTriangle<T> {
     #[inline(always)]
     pub fn doubled_area_vector(&self) -> Vector3<T> {
         let [a, b, c] = &self.points;
-        (b - a).cross(&(c - a))
+        let (ux, uy, uz) = (b.x - a.x, b.y - a.y, b.z - a.z);
+        let (vx, vy, vz) = (c.x - a.x, c.y - a.y, c.z - a.z);
+        Vector3::new(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx)
     }
 
     /// Area `|(b − a) × (c − a)| / 2`, m².

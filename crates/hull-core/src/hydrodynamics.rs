@@ -409,7 +409,12 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     pressure_drag: Wrench<T>,
     suction: Wrench<T>,
     slamming: Wrench<T>,
-    air: Wrench<T>,
+    /// Air resistance, factored per body: with `q = p ŵ` constant, `F = −q Σ wᵢ` and
+    /// `τ = −(Σ wᵢ rᵢ) × q`, where `wᵢ = (n·ŵ) A_dry` and `rᵢ` the dry part's centroid. The
+    /// pass sums the scalar `Σ wᵢ` and the vector `Σ wᵢ rᵢ` only: no cross product or
+    /// square root per dry triangle.
+    air_weight: T,
+    air_arm: Vector3<T>,
     triangle: CurrentTriangle<T>,
 }
 
@@ -454,7 +459,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             pressure_drag: Wrench::zero(),
             suction: Wrench::zero(),
             slamming: Wrench::zero(),
-            air: Wrench::zero(),
+            air_weight: zero,
+            air_arm: Vector3::zeros(),
             triangle: CurrentTriangle {
                 indices: [0; 3],
                 water_velocity: [Vector3::zeros(); 3],
@@ -608,13 +614,31 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             if dry_area > full_area * T::lit(1e-9) && doubled_area_norm > zero {
                 let facing = doubled_area.dot(&wind.direction) / doubled_area_norm;
                 if facing > zero {
+                    // w = facing · A_dry, and w · r_dry = facing (A centroid − moment_wet).
                     let [a, b, c] = tri.indices.map(|i| &self.points[i]);
                     let centroid = (a + b + c) / T::lit(3.0);
-                    let dry_centroid = (centroid * full_area - tri.moment) / dry_area;
-                    let f = wind.direction * (-(wind.pressure * facing * dry_area));
-                    self.air.force += f;
-                    self.air.torque += dry_centroid.cross(&f);
+                    self.air_weight += facing * dry_area;
+                    self.air_arm += (centroid * full_area - tri.moment) * facing;
                 }
+            }
+        }
+    }
+
+    /// A triangle with no vertex under water: its slamming history is zero flux, and all of
+    /// it meets the wind. With `c` its doubled area vector, `(n·ŵ) A = (c·ŵ)/2`: no square
+    /// root.
+    #[inline(always)]
+    pub(crate) fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
+        if self.params.slamming.is_some() {
+            self.previous_flux[t] = T::zero();
+        }
+        if let Some(wind) = &self.wind {
+            let [a, b, c] = indices.map(|i| &self.points[i]);
+            let doubled = (b - a).cross(&(c - a));
+            let weight = doubled.dot(&wind.direction) * T::lit(0.5);
+            if weight > T::zero() {
+                self.air_weight += weight;
+                self.air_arm += (a + b + c) * (weight / T::lit(3.0));
             }
         }
     }
@@ -634,7 +658,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             let scale = -(T::lit(0.5) * density * cf);
             viscous = Wrench { force: self.viscous_sum.force * scale, torque: self.viscous_sum.torque * scale };
         }
-        [viscous, self.pressure_drag, self.suction, self.slamming, self.air]
+        let air = match &self.wind {
+            Some(wind) => {
+                let q = wind.direction * wind.pressure;
+                Wrench { force: q * (-self.air_weight), torque: q.cross(&self.air_arm) }
+            }
+            None => Wrench::zero(),
+        };
+        [viscous, self.pressure_drag, self.suction, self.slamming, air]
     }
 }
 

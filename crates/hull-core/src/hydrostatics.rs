@@ -115,9 +115,24 @@ impl<T: Real> PressureSums<T> {
     /// Adds one submerged triangle, given its doubled area vector `c = (b − a) × (c − a)`.
     #[inline(always)]
     pub fn add(&mut self, piece: &SubmergedTriangle<T>, doubled_area_vector: &Vector3<T>) {
+        // Component by component: on `Vector3` temporaries the compiler packs three-wide
+        // lanes into four-wide registers with a shuffle per operation, which costs more than
+        // it saves (measured with callgrind, benches/budget.txt).
+        let [a, b, p] = &piece.points;
         let [d1, d2, d3] = piece.depths;
-        self.force += doubled_area_vector * (d1 + d2 + d3);
-        self.torque += pressure_moment_arm(piece).cross(doubled_area_vector);
+        let sum_d = d1 + d2 + d3;
+        // M = Σd Σx + Σ dᵢ xᵢ = Σ (Σd + dᵢ) xᵢ.
+        let (w1, w2, w3) = (sum_d + d1, sum_d + d2, sum_d + d3);
+        let mx = a.x * w1 + b.x * w2 + p.x * w3;
+        let my = a.y * w1 + b.y * w2 + p.y * w3;
+        let mz = a.z * w1 + b.z * w2 + p.z * w3;
+        let c = doubled_area_vector;
+        self.force.x += c.x * sum_d;
+        self.force.y += c.y * sum_d;
+        self.force.z += c.z * sum_d;
+        self.torque.x += my * c.z - mz * c.y;
+        self.torque.y += mz * c.x - mx * c.z;
+        self.torque.z += mx * c.y - my * c.x;
     }
 
     /// The force `F = −(ρ g / 6) S_F` (N) and the torque about the points' origin
@@ -125,6 +140,119 @@ impl<T: Real> PressureSums<T> {
     #[inline]
     pub fn wrench(&self, specific_weight: T) -> (Vector3<T>, Vector3<T>) {
         (self.force * (-specific_weight / T::lit(6.0)), self.torque * (-specific_weight / T::lit(24.0)))
+    }
+}
+
+impl<T: Real> PressureSums<T> {
+    /// Adds sums taken elsewhere (the lane sums of [`WholeTriangleLanes`]).
+    #[inline(always)]
+    pub(crate) fn merge(&mut self, force: Vector3<T>, torque: Vector3<T>) {
+        self.force += force;
+        self.torque += torque;
+    }
+}
+
+/// How many triangles [`WholeTriangleLanes`] sums at once: eight `f32` fill two SSE or one
+/// AVX register per operation, eight `f64` four or two.
+pub(crate) const LANES: usize = 8;
+
+/// The pressure sums of triangles submerged whole, in structure-of-arrays form: the hot
+/// loop gathers up to [`LANES`] such triangles (the common case on a floating hull, with
+/// the dry ones) and sums them in one pass the compiler turns into vector code, with one
+/// accumulator per lane (which also breaks the chain of dependent additions). The formulas
+/// are [`PressureSums::add`]'s; lanes past `len` are zero and add nothing.
+#[derive(Clone, Debug)]
+pub(crate) struct WholeTriangleLanes<T> {
+    /// Triangles gathered so far.
+    pub(crate) len: usize,
+    /// Corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]`, one array per coordinate, m.
+    corners: [[T; LANES]; 9],
+    /// Corner depths `d = −h ≥ 0`, m.
+    depths: [[T; LANES]; 3],
+    /// Running `S_F` and `S_τ` (see [`PressureSums`]) per lane and component.
+    force: [[T; LANES]; 3],
+    torque: [[T; LANES]; 3],
+    /// Running `Σ |c|` per lane, m² (twice the wetted area).
+    doubled_area: [T; LANES],
+    /// The last batch's doubled area vectors `c` (x, y, z) and norms `|c|`, by lane.
+    pub(crate) area_vectors: [[T; LANES]; 4],
+}
+
+impl<T: Real> WholeTriangleLanes<T> {
+    pub(crate) fn new() -> Self {
+        let zero = [T::zero(); LANES];
+        Self {
+            len: 0,
+            corners: [zero; 9],
+            depths: [zero; 3],
+            force: [zero; 3],
+            torque: [zero; 3],
+            doubled_area: zero,
+            area_vectors: [zero; 4],
+        }
+    }
+
+    /// Adds a triangle with corners `p` and depths `d` to the batch (`len < LANES`).
+    #[inline(always)]
+    pub(crate) fn push(&mut self, p: &[Vector3<T>; 3], d: [T; 3]) {
+        let l = self.len % LANES;
+        for (corner, point) in p.iter().enumerate() {
+            self.corners[3 * corner][l] = point.x;
+            self.corners[3 * corner + 1][l] = point.y;
+            self.corners[3 * corner + 2][l] = point.z;
+        }
+        for (depth, value) in self.depths.iter_mut().zip(d) {
+            depth[l] = value;
+        }
+        self.len += 1;
+    }
+
+    /// Sums the batch into the lane accumulators, leaves each triangle's `c` and `|c|` in
+    /// [`Self::area_vectors`], and empties the batch.
+    #[inline(always)]
+    pub(crate) fn sum_batch(&mut self) {
+        let zero = T::zero();
+        for l in self.len..LANES {
+            for coordinate in &mut self.corners {
+                coordinate[l] = zero;
+            }
+            for depth in &mut self.depths {
+                depth[l] = zero;
+            }
+        }
+        let [ax, ay, az, bx, by, bz, cx, cy, cz] = &self.corners;
+        let [d1, d2, d3] = &self.depths;
+        let [fx, fy, fz] = &mut self.force;
+        let [tx, ty, tz] = &mut self.torque;
+        let [nx, ny, nz, norm] = &mut self.area_vectors;
+        for l in 0..LANES {
+            let (ux, uy, uz) = (bx[l] - ax[l], by[l] - ay[l], bz[l] - az[l]);
+            let (vx, vy, vz) = (cx[l] - ax[l], cy[l] - ay[l], cz[l] - az[l]);
+            let (px, py, pz) = (uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
+            let sum_d = d1[l] + d2[l] + d3[l];
+            let (w1, w2, w3) = (sum_d + d1[l], sum_d + d2[l], sum_d + d3[l]);
+            let mx = ax[l] * w1 + bx[l] * w2 + cx[l] * w3;
+            let my = ay[l] * w1 + by[l] * w2 + cy[l] * w3;
+            let mz = az[l] * w1 + bz[l] * w2 + cz[l] * w3;
+            fx[l] += px * sum_d;
+            fy[l] += py * sum_d;
+            fz[l] += pz * sum_d;
+            tx[l] += my * pz - mz * py;
+            ty[l] += mz * px - mx * pz;
+            tz[l] += mx * py - my * px;
+            let n = (px * px + py * py + pz * pz).sqrt();
+            self.doubled_area[l] += n;
+            (nx[l], ny[l], nz[l], norm[l]) = (px, py, pz, n);
+        }
+        self.len = 0;
+    }
+
+    /// The lane sums reduced, in lane order: `(S_F, S_τ, Σ |c|)`.
+    pub(crate) fn totals(&self) -> (Vector3<T>, Vector3<T>, T) {
+        let sum = |lanes: &[T; LANES]| lanes.iter().fold(T::zero(), |acc, &v| acc + v);
+        let [fx, fy, fz] = &self.force;
+        let [tx, ty, tz] = &self.torque;
+        (Vector3::new(sum(fx), sum(fy), sum(fz)), Vector3::new(sum(tx), sum(ty), sum(tz)), sum(&self.doubled_area))
     }
 }
 

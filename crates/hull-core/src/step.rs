@@ -24,7 +24,7 @@ use crate::hull::Hull;
 use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
 };
-use crate::hydrostatics::{Fluid, PressureSums};
+use crate::hydrostatics::{Fluid, LANES, PressureSums, WholeTriangleLanes};
 use crate::water::WaterSurface;
 
 /// Where a body is: its pose and its centre of mass.
@@ -183,15 +183,25 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
 /// The hydrostatic-only path uses `()`, whose empty methods compile away, so switching the
 /// hydrodynamic terms off costs nothing in the loop.
 trait PassVisitor<T: Real> {
+    /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
+    const VISITS_DRY: bool;
+    /// Whether the visitor does anything at all with pieces.
+    const VISITS_PIECES: bool;
     fn begin_triangle(&mut self, indices: [usize; 3]);
+    /// A triangle with every vertex at or above the surface (no begin, piece or end).
+    fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
     fn piece(&mut self, piece: &SubmergedTriangle<T>, doubled_area: &Vector3<T>, doubled_area_norm: T);
     /// `whole`: the triangle's doubled area vector and its norm when it was submerged whole.
     fn end_triangle(&mut self, t: usize, whole: Option<(Vector3<T>, T)>);
 }
 
 impl<T: Real> PassVisitor<T> for () {
+    const VISITS_DRY: bool = false;
+    const VISITS_PIECES: bool = false;
     #[inline(always)]
     fn begin_triangle(&mut self, _: [usize; 3]) {}
+    #[inline(always)]
+    fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
     #[inline(always)]
     fn piece(&mut self, _: &SubmergedTriangle<T>, _: &Vector3<T>, _: T) {}
     #[inline(always)]
@@ -199,9 +209,16 @@ impl<T: Real> PassVisitor<T> for () {
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
+    // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
+    const VISITS_DRY: bool = true;
+    const VISITS_PIECES: bool = true;
     #[inline(always)]
     fn begin_triangle(&mut self, indices: [usize; 3]) {
         HydrodynamicPass::begin_triangle(self, indices);
+    }
+    #[inline(always)]
+    fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
+        HydrodynamicPass::dry_triangle(self, t, indices);
     }
     #[inline(always)]
     fn piece(&mut self, piece: &SubmergedTriangle<T>, doubled_area: &Vector3<T>, doubled_area_norm: T) {
@@ -224,6 +241,14 @@ struct PassTotals<T: Real> {
 
 /// The single pass: cut every triangle, write its pieces and segment, sum the pressure and
 /// hand each piece to the visitor.
+///
+/// Written for speed, because it is the hot loop: the points and heights are resliced to one
+/// length so that one bounds check covers both; a dry triangle costs its three heights and a
+/// compare; triangles submerged whole (the other common case) are written at once and
+/// summed [`LANES`] at a time as vector code ([`WholeTriangleLanes`]); only the few
+/// triangles the surface crosses go through [`cut_triangle`]. The visitor sees a whole
+/// triangle when its batch is summed, so it sees the triangles in a fixed order that is not
+/// their index order.
 #[inline(always)]
 fn fused_pass<T: Real, V: PassVisitor<T>>(
     triangles: &[[u32; 3]],
@@ -233,35 +258,89 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
     waterline: &mut [WaterlineSegment<T>],
     visitor: &mut V,
 ) -> PassTotals<T> {
+    let n = points.len().min(heights.len());
+    let (points, heights) = (&points[..n], &heights[..n]);
+    let zero = T::zero();
     let mut totals = PassTotals {
         pressure: PressureSums::default(),
-        doubled_area: T::zero(),
-        waterline_length: T::zero(),
+        doubled_area: zero,
+        waterline_length: zero,
         submerged_count: 0,
         waterline_count: 0,
     };
+    let mut lanes = WholeTriangleLanes::new();
+    // What the visitor needs of each batched triangle: its index, corners and piece.
+    let mut batched = [(0usize, [0usize; 3], 0usize); LANES];
     for (t, tri) in triangles.iter().enumerate() {
         let [i, j, k] = tri.map(|v| v as usize);
+        let h = [heights[i], heights[j], heights[k]];
+        let below = (h[0] < zero) as u8 | (((h[1] < zero) as u8) << 1) | (((h[2] < zero) as u8) << 2);
+        if below == 0 {
+            if V::VISITS_DRY {
+                visitor.dry_triangle(t, [i, j, k]);
+            }
+            continue;
+        }
+        let p = [points[i], points[j], points[k]];
+        if below == 0b111 {
+            let depths = [-h[0], -h[1], -h[2]];
+            let index = totals.submerged_count;
+            submerged[index] = SubmergedTriangle { points: p, depths, source: t as u32 };
+            totals.submerged_count += 1;
+            batched[lanes.len % LANES] = (t, [i, j, k], index);
+            lanes.push(&p, depths);
+            if lanes.len == LANES {
+                sum_whole_triangles(&mut lanes, &batched, submerged, visitor);
+            }
+            continue;
+        }
         visitor.begin_triangle([i, j, k]);
-        let whole =
-            match cut_triangle([points[i], points[j], points[k]], [heights[i], heights[j], heights[k]], t as u32) {
-                TriangleCut::Dry => None,
-                TriangleCut::Submerged(piece) => Some(add_piece(piece, &mut totals, visitor, submerged)),
-                TriangleCut::OneBelow { piece, waterline: segment } => {
-                    add_piece(piece, &mut totals, visitor, submerged);
-                    add_segment(segment, &mut totals, waterline);
-                    None
-                }
-                TriangleCut::TwoBelow { pieces, waterline: segment } => {
-                    add_piece(pieces[0], &mut totals, visitor, submerged);
-                    add_piece(pieces[1], &mut totals, visitor, submerged);
-                    add_segment(segment, &mut totals, waterline);
-                    None
-                }
-            };
+        let whole = match cut_triangle(p, h, t as u32) {
+            TriangleCut::Dry => None,
+            TriangleCut::Submerged(piece) => Some(add_piece(piece, &mut totals, visitor, submerged)),
+            TriangleCut::OneBelow { piece, waterline: segment } => {
+                add_piece(piece, &mut totals, visitor, submerged);
+                add_segment(segment, &mut totals, waterline);
+                None
+            }
+            TriangleCut::TwoBelow { pieces, waterline: segment } => {
+                add_piece(pieces[0], &mut totals, visitor, submerged);
+                add_piece(pieces[1], &mut totals, visitor, submerged);
+                add_segment(segment, &mut totals, waterline);
+                None
+            }
+        };
         visitor.end_triangle(t, whole);
     }
+    if lanes.len > 0 {
+        sum_whole_triangles(&mut lanes, &batched, submerged, visitor);
+    }
+    let (force, torque, doubled_area) = lanes.totals();
+    totals.pressure.merge(force, torque);
+    totals.doubled_area += doubled_area;
     totals
+}
+
+/// Sums a batch of triangles submerged whole and hands each to the visitor, with its
+/// doubled area vector.
+#[inline(always)]
+fn sum_whole_triangles<T: Real, V: PassVisitor<T>>(
+    lanes: &mut WholeTriangleLanes<T>,
+    batched: &[(usize, [usize; 3], usize); LANES],
+    submerged: &[SubmergedTriangle<T>],
+    visitor: &mut V,
+) {
+    let count = lanes.len;
+    lanes.sum_batch();
+    if V::VISITS_PIECES {
+        let [x, y, z, norm] = &lanes.area_vectors;
+        for (l, &(t, indices, piece)) in batched.iter().enumerate().take(count) {
+            let c = Vector3::new(x[l], y[l], z[l]);
+            visitor.begin_triangle(indices);
+            visitor.piece(&submerged[piece], &c, norm[l]);
+            visitor.end_triangle(t, Some((c, norm[l])));
+        }
+    }
 }
 
 /// Sums one submerged piece and stores it (inlined: a closure here was not). Returns its
