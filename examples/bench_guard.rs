@@ -1,14 +1,15 @@
 //! The workload of the instruction-count guard (`scripts/bench-guard`): the hot loop alone,
 //! so that callgrind's count per triangle is stable on noisy machines.
 //!
-//! Runs `compute_hydrostatics` (and, with `all`, `compute_forces` with every term on) on a
-//! heeled, half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
+//! Runs `compute_hydrostatics` (with `all`, `compute_forces` with every term on; with
+//! `heightfield`, the hydrostatics in a 65 × 65 height-field grid) on a heeled,
+//! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call. `scripts/bench-guard` counts only the instructions inside the
 //! `guarded_*` functions (`--toggle-collect`) and divides by calls × triangles.
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use hull_core::water::FlatWater;
+use hull_core::water::{FlatWater, HeightField};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, OwnedHull, Scratch, WaterForces, shapes};
 use std::hint::black_box;
 
@@ -22,6 +23,18 @@ fn guarded_hydrostatics(
     h: &Hull<'_, f32>,
     p: &BodyPose<f32>,
     w: &FlatWater<f32>,
+    f: &Fluid<f32>,
+) -> WaterForces<f32> {
+    s.compute_hydrostatics(h, p, w, 0.0, f).unwrap()
+}
+
+/// The measured call in height-field water (the seed's WaterController grid).
+#[inline(never)]
+fn guarded_height_field(
+    s: &mut Scratch<f32>,
+    h: &Hull<'_, f32>,
+    p: &BodyPose<f32>,
+    w: &HeightField<f32, Vec<f32>>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
     s.compute_hydrostatics(h, p, w, 0.0, f).unwrap()
@@ -54,6 +67,10 @@ fn main() {
     );
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
+    // A 65 × 65 grid at 0.1 m around the body, with a gentle swell (η = 0.05 sin x cos z).
+    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
+    grid.set_origin([3.0 - 3.2, -2.0 - 3.2]).unwrap();
+    grid.fill(|x, z| 0.05 * x.sin() * z.cos()).unwrap();
     let params = HydrodynamicParams {
         damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
         ..HydrodynamicParams::default()
@@ -66,6 +83,7 @@ fn main() {
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),
+            "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             _ => guarded_hydrostatics(&mut scratch, &view, black_box(&pose), &water, &fluid),
         };
         black_box(out);

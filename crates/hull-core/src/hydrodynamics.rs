@@ -53,6 +53,7 @@ use nalgebra::Vector3;
 use crate::Real;
 use crate::clip::SubmergedTriangle;
 use crate::error::StepError;
+use crate::hydrostatics::LANES;
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -415,7 +416,72 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     /// square root per dry triangle.
     air_weight: T,
     air_arm: Vector3<T>,
+    /// The viscous, pressure-drag and suction sums of the triangles submerged whole, by lane
+    /// (force x, y, z, torque x, y, z for each), summed as vector code in
+    /// [`HydrodynamicPass::whole_triangles`] and reduced in [`HydrodynamicPass::finish`].
+    lanes: Box3Lanes<T>,
     triangle: CurrentTriangle<T>,
+}
+
+/// Per-lane wrench sums of three terms: `[term][component]`, components `F_x, F_y, F_z,
+/// τ_x, τ_y, τ_z`.
+type Box3Lanes<T> = [[[T; LANES]; 6]; 3];
+
+/// How a face-pressure term raises `|cos θ|` to its falloff, chosen once per body.
+#[derive(Clone, Copy, Debug)]
+enum FalloffKind<T> {
+    One,
+    Identity,
+    Sqrt,
+    Square,
+    Power(T),
+}
+
+impl<T: Real> FalloffKind<T> {
+    fn of(f: T) -> Self {
+        if f == T::zero() {
+            Self::One
+        } else if f == T::one() {
+            Self::Identity
+        } else if f == T::lit(0.5) {
+            Self::Sqrt
+        } else if f == T::lit(2.0) {
+            Self::Square
+        } else {
+            Self::Power(f)
+        }
+    }
+
+    /// `x^f` for every lane, one loop per kind (so each vectorises).
+    #[inline(always)]
+    fn apply(self, x: &mut [T; LANES]) {
+        match self {
+            Self::One => *x = [T::one(); LANES],
+            Self::Identity => {}
+            Self::Sqrt => x.iter_mut().for_each(|v| *v = v.sqrt()),
+            Self::Square => x.iter_mut().for_each(|v| *v *= *v),
+            Self::Power(f) => x.iter_mut().for_each(|v| *v = v.powf(f)),
+        }
+    }
+}
+
+/// Adds force `f` acting at `at` to lane `l` of `sums`.
+#[inline(always)]
+fn add_wrench_lane<T: Real>(sums: &mut [[T; LANES]; 6], l: usize, at: [T; 3], f: [T; 3]) {
+    sums[0][l] += f[0];
+    sums[1][l] += f[1];
+    sums[2][l] += f[2];
+    sums[3][l] += at[1] * f[2] - at[2] * f[1];
+    sums[4][l] += at[2] * f[0] - at[0] * f[2];
+    sums[5][l] += at[0] * f[1] - at[1] * f[0];
+}
+
+fn reduce_lanes<T: Real>(lanes: &[[T; LANES]; 6]) -> Wrench<T> {
+    let sum = |l: &[T; LANES]| l.iter().fold(T::zero(), |acc, &v| acc + v);
+    Wrench {
+        force: Vector3::new(sum(&lanes[0]), sum(&lanes[1]), sum(&lanes[2])),
+        torque: Vector3::new(sum(&lanes[3]), sum(&lanes[4]), sum(&lanes[5])),
+    }
 }
 
 impl<'a, T: Real> HydrodynamicPass<'a, T> {
@@ -461,6 +527,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             slamming: Wrench::zero(),
             air_weight: zero,
             air_arm: Vector3::zeros(),
+            lanes: [[[zero; LANES]; 6]; 3],
             triangle: CurrentTriangle {
                 indices: [0; 3],
                 water_velocity: [Vector3::zeros(); 3],
@@ -624,6 +691,146 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
+    /// Triangles submerged whole, [`LANES`] at a time, as the hot loop batched them
+    /// (`corners` and `area_vectors` from [`WholeTriangleLanes`], `batch` their triangle and
+    /// vertex indices, the first `count` valid; the other lanes are zero and add nothing).
+    ///
+    /// The same terms as [`Self::piece`] and [`Self::end_triangle`] for a triangle that is
+    /// its own single piece, written lane by lane so that the compiler vectorises them: the
+    /// water velocity at the centroid is the mean of the corners' (barycentric weights ⅓),
+    /// and the slamming and flow-extent updates, which branch, run per triangle after.
+    #[inline(always)]
+    pub(crate) fn whole_triangles(
+        &mut self,
+        corners: &[[T; LANES]; 9],
+        area_vectors: &[[T; LANES]; 4],
+        batch: &[(usize, [usize; 3], usize); LANES],
+        count: usize,
+    ) {
+        if !self.need_water_velocity {
+            return;
+        }
+        let zero = T::zero();
+        let one = T::one();
+        let third = T::lit(1.0 / 3.0);
+        let half = T::lit(0.5);
+        let mut water = [[zero; LANES]; 3];
+        match self.water_velocity {
+            WaterVelocity::Uniform(u) => {
+                for (lanes, component) in water.iter_mut().zip(u.iter()) {
+                    *lanes = [*component; LANES];
+                }
+            }
+            WaterVelocity::PerVertex(velocities) => {
+                for (l, (_, [i, j, k], _)) in batch.iter().enumerate().take(count) {
+                    let mean = (velocities[*i] + velocities[*j] + velocities[*k]) * third;
+                    (water[0][l], water[1][l], water[2][l]) = (mean.x, mean.y, mean.z);
+                }
+            }
+        }
+        let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
+        let [px, py, pz, norm] = area_vectors;
+        let (vg, w) = (self.motion.linear_velocity, self.motion.angular_velocity);
+        // Kinematics per lane: centroid g, unit normal n, area A, relative velocity v,
+        // speed |v| and normal speed v·n.
+        let mut g = [[zero; LANES]; 3];
+        let mut n = [[zero; LANES]; 3];
+        let mut v = [[zero; LANES]; 3];
+        let (mut area, mut speed_sq, mut speed, mut v_normal) =
+            ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
+        for l in 0..LANES {
+            let (gx, gy, gz) =
+                ((ax[l] + bx[l] + cx[l]) * third, (ay[l] + by[l] + cy[l]) * third, (az[l] + bz[l] + cz[l]) * third);
+            let inverse = if norm[l] > zero { one / norm[l] } else { zero };
+            let (nx, ny, nz) = (px[l] * inverse, py[l] * inverse, pz[l] * inverse);
+            let vx = vg.x + (w.y * gz - w.z * gy) - water[0][l];
+            let vy = vg.y + (w.z * gx - w.x * gz) - water[1][l];
+            let vz = vg.z + (w.x * gy - w.y * gx) - water[2][l];
+            let s2 = vx * vx + vy * vy + vz * vz;
+            (g[0][l], g[1][l], g[2][l]) = (gx, gy, gz);
+            (n[0][l], n[1][l], n[2][l]) = (nx, ny, nz);
+            (v[0][l], v[1][l], v[2][l]) = (vx, vy, vz);
+            area[l] = norm[l] * half;
+            speed_sq[l] = s2;
+            speed[l] = s2.sqrt();
+            v_normal[l] = vx * nx + vy * ny + vz * nz;
+        }
+        if self.params.viscous.is_some() {
+            let sums = &mut self.lanes[0];
+            for l in 0..LANES {
+                let tx = v[0][l] - n[0][l] * v_normal[l];
+                let ty = v[1][l] - n[1][l] * v_normal[l];
+                let tz = v[2][l] - n[2][l] * v_normal[l];
+                let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
+                let k = if t_norm > zero && norm[l] > zero { area[l] * speed_sq[l] / t_norm } else { zero };
+                let (fx, fy, fz) = (tx * k, ty * k, tz * k);
+                add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
+            }
+            for (_, [i, j, k], _) in batch.iter().take(count) {
+                for vertex in [i, j, k] {
+                    let s = self.points[*vertex].dot(&self.flow_direction);
+                    self.flow_extent = (self.flow_extent.0.min(s), self.flow_extent.1.max(s));
+                }
+            }
+        }
+        // cos θ = v̂·n: pressure drag where it is positive, suction where negative.
+        let mut cos = [zero; LANES];
+        for l in 0..LANES {
+            cos[l] = if speed[l] > zero && norm[l] > zero { v_normal[l] / speed[l] } else { zero };
+        }
+        for (term, (params, inverse_reference_speed)) in [
+            (&self.params.pressure_drag, self.inverse_reference_speed[0]),
+            (&self.params.suction, self.inverse_reference_speed[1]),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let Some(p) = params else { continue };
+            let drag = term == 0;
+            let mut falloff = [zero; LANES];
+            for l in 0..LANES {
+                falloff[l] = cos[l].abs();
+            }
+            FalloffKind::of(p.falloff).apply(&mut falloff);
+            let sums = &mut self.lanes[term + 1];
+            for l in 0..LANES {
+                let acts = if drag { cos[l] > zero } else { cos[l] < zero };
+                let s = speed[l] * inverse_reference_speed;
+                let magnitude = (p.linear * s + p.quadratic * s * s) * area[l] * falloff[l];
+                // Drag pushes against the outward normal, suction along it.
+                let signed = if !acts {
+                    zero
+                } else if drag {
+                    -magnitude
+                } else {
+                    magnitude
+                };
+                let f = [n[0][l] * signed, n[1][l] * signed, n[2][l] * signed];
+                add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], f);
+            }
+        }
+        if let Some(slamming) = &self.params.slamming {
+            for (l, &(t, _, _)) in batch.iter().enumerate().take(count) {
+                let flux = area[l] * v_normal[l];
+                let previous = self.previous_flux[t];
+                self.previous_flux[t] = flux;
+                if !(previous.is_finite() && area[l] > zero) {
+                    continue;
+                }
+                let gamma = (flux - previous) / (area[l] * self.dt);
+                if gamma > zero && speed[l] > zero && cos[l] > zero {
+                    let ramp = falloff_pow((gamma / slamming.max_acceleration).min(one), slamming.power);
+                    let stopping =
+                        self.motion.mass * speed[l] * (T::lit(2.0) * area[l] / self.hull_area) / slamming.stopping_time;
+                    let velocity = Vector3::new(v[0][l], v[1][l], v[2][l]);
+                    let f = velocity * (-(ramp * cos[l] * stopping) / speed[l]);
+                    self.slamming.force += f;
+                    self.slamming.torque += Vector3::new(g[0][l], g[1][l], g[2][l]).cross(&f);
+                }
+            }
+        }
+    }
+
     /// A triangle with no vertex under water: its slamming history is zero flux, and all of
     /// it meets the wind. With `c` its doubled area vector, `(n·ŵ) A = (c·ŵ)/2`: no square
     /// root.
@@ -645,7 +852,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
 
     /// The per-triangle terms' wrenches: `(viscous, pressure drag, suction, slamming, air)`,
     /// with the per-body friction coefficient applied; `relative_speed` is `|v_rel|`.
-    pub(crate) fn finish(self, density: T, relative_speed: T) -> [Wrench<T>; 5] {
+    pub(crate) fn finish(mut self, density: T, relative_speed: T) -> [Wrench<T>; 5] {
+        for (sum, lanes) in
+            [&mut self.viscous_sum, &mut self.pressure_drag, &mut self.suction].into_iter().zip(&self.lanes)
+        {
+            let whole = reduce_lanes(lanes);
+            sum.force += whole.force;
+            sum.torque += whole.torque;
+        }
         let mut viscous = Wrench::zero();
         if let Some(v) = &self.params.viscous {
             let length = if self.flow_extent.1 >= self.flow_extent.0 {

@@ -247,6 +247,13 @@ impl<T: Real> WholeTriangleLanes<T> {
         self.len = 0;
     }
 
+    /// The batch's corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]` by lane (zero past the
+    /// last triangle once summed).
+    #[inline(always)]
+    pub(crate) fn corners(&self) -> &[[T; LANES]; 9] {
+        &self.corners
+    }
+
     /// The lane sums reduced, in lane order: `(S_F, S_τ, Σ |c|)`.
     pub(crate) fn totals(&self) -> (Vector3<T>, Vector3<T>, T) {
         let sum = |lanes: &[T; LANES]| lanes.iter().fold(T::zero(), |acc, &v| acc + v);

@@ -185,8 +185,14 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
 trait PassVisitor<T: Real> {
     /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
     const VISITS_DRY: bool;
-    /// Whether the visitor does anything at all with pieces.
-    const VISITS_PIECES: bool;
+    /// Triangles submerged whole, a batch at a time (see [`HydrodynamicPass::whole_triangles`]).
+    fn whole_triangles(
+        &mut self,
+        corners: &[[T; LANES]; 9],
+        area_vectors: &[[T; LANES]; 4],
+        batch: &[(usize, [usize; 3], usize); LANES],
+        count: usize,
+    );
     fn begin_triangle(&mut self, indices: [usize; 3]);
     /// A triangle with every vertex at or above the surface (no begin, piece or end).
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
@@ -197,7 +203,15 @@ trait PassVisitor<T: Real> {
 
 impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
-    const VISITS_PIECES: bool = false;
+    #[inline(always)]
+    fn whole_triangles(
+        &mut self,
+        _: &[[T; LANES]; 9],
+        _: &[[T; LANES]; 4],
+        _: &[(usize, [usize; 3], usize); LANES],
+        _: usize,
+    ) {
+    }
     #[inline(always)]
     fn begin_triangle(&mut self, _: [usize; 3]) {}
     #[inline(always)]
@@ -211,7 +225,16 @@ impl<T: Real> PassVisitor<T> for () {
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
     const VISITS_DRY: bool = true;
-    const VISITS_PIECES: bool = true;
+    #[inline(always)]
+    fn whole_triangles(
+        &mut self,
+        corners: &[[T; LANES]; 9],
+        area_vectors: &[[T; LANES]; 4],
+        batch: &[(usize, [usize; 3], usize); LANES],
+        count: usize,
+    ) {
+        HydrodynamicPass::whole_triangles(self, corners, area_vectors, batch, count);
+    }
     #[inline(always)]
     fn begin_triangle(&mut self, indices: [usize; 3]) {
         HydrodynamicPass::begin_triangle(self, indices);
@@ -332,15 +355,8 @@ fn sum_whole_triangles<T: Real, V: PassVisitor<T>>(
 ) {
     let count = lanes.len;
     lanes.sum_batch();
-    if V::VISITS_PIECES {
-        let [x, y, z, norm] = &lanes.area_vectors;
-        for (l, &(t, indices, piece)) in batched.iter().enumerate().take(count) {
-            let c = Vector3::new(x[l], y[l], z[l]);
-            visitor.begin_triangle(indices);
-            visitor.piece(&submerged[piece], &c, norm[l]);
-            visitor.end_triangle(t, Some((c, norm[l])));
-        }
-    }
+    let _ = submerged;
+    visitor.whole_triangles(lanes.corners(), &lanes.area_vectors, batched, count);
 }
 
 /// Sums one submerged piece and stores it (inlined: a closure here was not). Returns its

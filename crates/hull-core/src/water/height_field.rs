@@ -42,6 +42,8 @@ pub struct HeightField<T, S> {
     nz: usize,
     origin: [T; 2],
     spacing: T,
+    /// `1 / spacing`: queries multiply instead of dividing.
+    inverse_spacing: T,
     edge: EdgePolicy,
     storage: S,
 }
@@ -67,7 +69,9 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         if got < needed {
             return Err(WaterError::BufferTooSmall { needed, got });
         }
-        let mut field = Self { nx, nz, origin, spacing, edge: EdgePolicy::Error, storage };
+        let inverse_spacing = T::one() / spacing;
+        require(inverse_spacing.is_finite(), "spacing", "too small: its inverse overflows")?;
+        let mut field = Self { nx, nz, origin, spacing, inverse_spacing, edge: EdgePolicy::Error, storage };
         field.update_planes()?;
         Ok(field)
     }
@@ -174,34 +178,68 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
 }
 
 impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
+    /// The grid's constants, read once per batch of queries.
+    #[inline(always)]
+    fn lookup(&self) -> GridLookup<'_, T> {
+        GridLookup {
+            origin: self.origin,
+            inverse_spacing: self.inverse_spacing,
+            max_u: T::lit((self.nx - 1) as f64),
+            max_v: T::lit((self.nz - 1) as f64),
+            last_i: self.nx as i64 - 2,
+            last_j: self.nz as i64 - 2,
+            row: self.nz - 1,
+            clamp: self.edge == EdgePolicy::Clamp,
+            planes: &self.storage.as_ref()[self.nx * self.nz..],
+        }
+    }
+
+    #[inline(always)]
+    fn query(&self, x: T, z: T) -> Result<T, WaterError> {
+        self.lookup().query(x, z)
+    }
+}
+
+/// A height field's query constants and plane coefficients, hoisted out of the per-point
+/// loop of [`WaterSurface::elevations`].
+struct GridLookup<'a, T> {
+    origin: [T; 2],
+    inverse_spacing: T,
+    max_u: T,
+    max_v: T,
+    last_i: i64,
+    last_j: i64,
+    row: usize,
+    clamp: bool,
+    planes: &'a [T],
+}
+
+impl<T: Real> GridLookup<'_, T> {
     #[inline(always)]
     fn query(&self, x: T, z: T) -> Result<T, WaterError> {
         if !(x.is_finite() && z.is_finite()) {
             return Err(WaterError::NonFiniteQuery);
         }
-        let max_u = T::lit((self.nx - 1) as f64);
-        let max_v = T::lit((self.nz - 1) as f64);
-        let mut fx = (x - self.origin[0]) / self.spacing;
-        let mut fz = (z - self.origin[1]) / self.spacing;
-        let inside = fx >= T::zero() && fx <= max_u && fz >= T::zero() && fz <= max_v;
+        let mut fx = (x - self.origin[0]) * self.inverse_spacing;
+        let mut fz = (z - self.origin[1]) * self.inverse_spacing;
+        let inside = fx >= T::zero() && fx <= self.max_u && fz >= T::zero() && fz <= self.max_v;
         if !inside {
-            match self.edge {
-                EdgePolicy::Error => {
-                    return Err(WaterError::OutsideHeightField { x: x.to_f64(), z: z.to_f64() });
-                }
-                EdgePolicy::Clamp => {
-                    fx = fx.max(T::zero()).min(max_u);
-                    fz = fz.max(T::zero()).min(max_v);
-                }
+            if !self.clamp {
+                return Err(WaterError::OutsideHeightField { x: x.to_f64(), z: z.to_f64() });
             }
+            fx = fx.max(T::zero()).min(self.max_u);
+            fz = fz.max(T::zero()).min(self.max_v);
         }
-        // The last row of nodes belongs to the last cell (u or v = 1 there).
-        let i = (fx.floor().to_f64() as usize).min(self.nx - 2);
-        let j = (fz.floor().to_f64() as usize).min(self.nz - 2);
+        // The last row of nodes belongs to the last cell (u or v = 1 there). `fx, fz ≥ 0`
+        // here, so truncation is the floor (`floor` itself is a libm call on baseline x86-64,
+        // which has no `roundss`), and `i64` converts in one instruction each way where
+        // `usize` takes a dozen.
+        let i = (fx.to_f64() as i64).min(self.last_i);
+        let j = (fz.to_f64() as i64).min(self.last_j);
         let u = fx - T::lit(i as f64);
         let v = fz - T::lit(j as f64);
-        let cell = self.nx * self.nz + 6 * (i * (self.nz - 1) + j) + if u >= v { 0 } else { 3 };
-        let c = &self.storage.as_ref()[cell..cell + 3];
+        let cell = 6 * (i as usize * self.row + j as usize) + if u >= v { 0 } else { 3 };
+        let c = &self.planes[cell..cell + 3];
         Ok(c[0] + c[1] * u + c[2] * v)
     }
 }
@@ -216,8 +254,9 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
         if out.len() < points.len() {
             return Err(WaterError::BufferTooSmall { needed: points.len(), got: out.len() });
         }
+        let lookup = self.lookup();
         for (p, eta) in points.iter().zip(out.iter_mut()) {
-            *eta = self.query(p.x, p.z)?;
+            *eta = lookup.query(p.x, p.z)?;
         }
         Ok(())
     }
