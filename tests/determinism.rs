@@ -102,3 +102,57 @@ fn fused_step_equals_its_stages() {
     assert!((force - out.force).norm() <= 1e-12 * force.norm(), "{force} {}", out.force);
     assert!((torque - out.torque).norm() <= 1e-12 * force.norm() * 1.3, "{torque} {}", out.torque);
 }
+
+/// Flat water that only answers queries (no `uniform_elevation`): the solver takes the
+/// general path (transform, batch query, heights) for it.
+struct QueriedFlat(f64);
+
+impl hull_core::water::WaterSurface<f64> for QueriedFlat {
+    fn elevation(&self, _x: f64, _z: f64, _time: f64) -> Result<f64, hull_core::WaterError> {
+        Ok(self.0)
+    }
+}
+
+#[test]
+fn still_water_fast_path_equals_the_queried_path_bit_for_bit() {
+    use hull_core::water::FlatWater;
+    let hull = shapes::wigley(10.0f64, 1.2, 0.6, 0.5, 30, 8).unwrap();
+    let view = hull.as_hull();
+    let fluid = Fluid::sea_water();
+    let params = HydrodynamicParams::default();
+    let motion = BodyMotion {
+        linear_velocity: Vector3::new(3.0, -0.2, 0.4),
+        angular_velocity: Vector3::new(0.05, 0.1, -0.02),
+        mass: 4000.0,
+    };
+    for (k, level) in [0.0, 0.3, -1.7].into_iter().enumerate() {
+        let pose = BodyPose::new(
+            Isometry3::from_parts(
+                Vector3::new(100.0 * k as f64, 0.1, -3.0).into(),
+                UnitQuaternion::from_euler_angles(0.3, 0.1, 0.7 * k as f64),
+            ),
+            Point3::new(0.0, 0.1, 0.0),
+        );
+        let mut fast = Scratch::new(&view);
+        let mut queried = Scratch::new(&view);
+        let a = fast.compute_forces(&view, &pose, &motion, &FlatWater::new(level), 0.0, 0.02, &fluid, &params).unwrap();
+        let b = queried.compute_forces(&view, &pose, &motion, &QueriedFlat(level), 0.0, 0.02, &fluid, &params).unwrap();
+        assert_eq!(fingerprint(&a, &fast), fingerprint(&b, &queried));
+        assert_eq!(fast.heights(), queried.heights());
+    }
+}
+
+#[test]
+fn still_water_with_a_non_finite_level_names_the_first_vertex() {
+    use hull_core::StepError;
+    use hull_core::water::FlatWater;
+    let hull = shapes::icosphere(1.0f64, 1).unwrap();
+    let view = hull.as_hull();
+    let pose = BodyPose::new(Isometry3::identity(), Point3::origin());
+    for level in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let err = Scratch::new(&view)
+            .compute_hydrostatics(&view, &pose, &FlatWater::new(level), 0.0, &Fluid::sea_water())
+            .unwrap_err();
+        assert_eq!(err, StepError::NonFiniteWaterHeight { vertex: 0 }, "level {level}");
+    }
+}

@@ -459,3 +459,100 @@ fn dry_vertices_are_not_asked_for_the_water_velocity() {
     let err = run(&StillBelow { poison_above: -0.5 }).unwrap_err();
     assert!(matches!(err, StepError::NonFiniteWaterVelocity { .. }), "{err}");
 }
+
+/// The per-triangle terms recomputed from the module's formula table, piece by piece from
+/// the step's own submerged triangles, with no code shared with the solver's loop (which
+/// sums the triangles submerged whole eight at a time and the cut pieces one by one).
+#[test]
+fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
+    let fluid = Fluid::<f64>::sea_water();
+    let wind = Vector3::new(-4.0, 0.0, 2.5);
+    let mut params = HydrodynamicParams { slamming: None, ..HydrodynamicParams::default() };
+    params.air.as_mut().unwrap().wind = wind;
+    // A falloff the loop has no special case for, for suction.
+    params.suction.as_mut().unwrap().falloff = 0.7;
+    let motion = BodyMotion {
+        linear_velocity: Vector3::new(2.5, -0.4, 0.9),
+        angular_velocity: Vector3::new(0.3, -0.2, 0.5),
+        mass: 5000.0,
+    };
+    for (name, hull) in hulls() {
+        let view = hull.as_hull();
+        let pose = BodyPose::new(
+            Isometry3::from_parts(Translation3::new(7.0, 0.05, -3.0), UnitQuaternion::from_euler_angles(0.4, 0.2, 0.6)),
+            Point3::origin(),
+        );
+        let mut scratch = Scratch::new(&view);
+        let out =
+            scratch.compute_forces(&view, &pose, &motion, &FlatWater::new(0.0), 0.0, DT, &fluid, &params).unwrap();
+        let pieces = scratch.submerged();
+        assert!(pieces.len() > 20, "{name}: too few pieces to test");
+        let velocity = |c: &Vector3<f64>| motion.linear_velocity + motion.angular_velocity.cross(c);
+        let v_rel = motion.linear_velocity;
+        let flow = v_rel.normalize();
+        let (lo, hi) = pieces
+            .iter()
+            .flat_map(|p| p.points.iter().map(|q| q.dot(&flow)))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s), hi.max(s)));
+        let viscous = params.viscous.unwrap();
+        let cf = friction_coefficient(v_rel.norm() * (hi - lo) / viscous.kinematic_viscosity, viscous.min_reynolds);
+        let [mut f_visc, mut t_visc, mut f_drag, mut t_drag, mut f_suct, mut t_suct] = [Vector3::zeros(); 6];
+        let mut wet_area = vec![0.0; view.triangles().len()];
+        let mut wet_moment = vec![Vector3::zeros(); view.triangles().len()];
+        for piece in pieces {
+            let (area, centroid) = (piece.area(), piece.centroid());
+            wet_area[piece.source as usize] += area;
+            wet_moment[piece.source as usize] += centroid * area;
+            if area == 0.0 {
+                continue;
+            }
+            let normal = piece.doubled_area_vector().normalize();
+            let v = velocity(&centroid);
+            let tangential = v - normal * v.dot(&normal);
+            if tangential.norm() > 0.0 {
+                let f = -tangential.normalize() * (0.5 * fluid.density * cf * area * v.norm_squared());
+                f_visc += f;
+                t_visc += centroid.cross(&f);
+            }
+            let cos = v.normalize().dot(&normal);
+            let (p, sign, f_sum, t_sum) = if cos > 0.0 {
+                (params.pressure_drag.unwrap(), -1.0, &mut f_drag, &mut t_drag)
+            } else {
+                (params.suction.unwrap(), 1.0, &mut f_suct, &mut t_suct)
+            };
+            let s = v.norm() / p.reference_speed;
+            let f = normal * (sign * (p.linear * s + p.quadratic * s * s) * area * cos.abs().powf(p.falloff));
+            *f_sum += f;
+            *t_sum += centroid.cross(&f);
+        }
+        let air = params.air.unwrap();
+        let w = motion.linear_velocity - wind;
+        let w_hat = w.normalize();
+        let (mut f_air, mut t_air) = (Vector3::zeros(), Vector3::zeros());
+        for (t, tri) in view.triangles().iter().enumerate() {
+            let [a, b, c] = tri.map(|i| scratch.buffers().points_rel[i as usize]);
+            let doubled = (b - a).cross(&(c - a));
+            let full = doubled.norm() / 2.0;
+            let dry = full - wet_area[t];
+            let facing = doubled.normalize().dot(&w_hat);
+            if dry > full * 1e-9 && facing > 0.0 {
+                let dry_centroid = ((a + b + c) / 3.0 * full - wet_moment[t]) / dry;
+                let f = -w_hat * (0.5 * air.density * air.coefficient * w.norm_squared() * facing * dry);
+                f_air += f;
+                t_air += dry_centroid.cross(&f);
+            }
+        }
+        let b = &out.breakdown;
+        for (kind, got, (force, torque)) in [
+            ("viscous", b.viscous, (f_visc, t_visc)),
+            ("pressure drag", b.pressure_drag, (f_drag, t_drag)),
+            ("suction", b.suction, (f_suct, t_suct)),
+            ("air", b.air, (f_air, t_air)),
+        ] {
+            let scale = force.norm().max(1e-9);
+            assert!(force.norm() > 0.0, "{name} {kind}: the scene does not exercise it");
+            assert!((got.force - force).norm() <= 1e-9 * scale, "{name} {kind}: {} vs {force}", got.force);
+            assert!((got.torque - torque).norm() <= 1e-9 * scale * 10.0, "{name} {kind}: {} vs {torque}", got.torque);
+        }
+    }
+}

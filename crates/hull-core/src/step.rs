@@ -163,11 +163,31 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
     let com_ws = pose.center_of_mass_ws();
     let points_rel = &mut buffers.points_rel[..n];
     let points_ws = &mut buffers.points_ws[..n];
+    let heights = &mut buffers.heights[..n];
+    if let Some(level) = water.uniform_elevation() {
+        // Still water: one loop, no query. A non-finite level makes every height so.
+        if !level.is_finite() {
+            return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
+        }
+        let above = com_ws.y - level;
+        let vertices = hull.vertices().iter().zip(points_rel.iter_mut()).zip(points_ws.iter_mut());
+        let mut finite = true;
+        for (((v, rel), ws), h) in vertices.zip(heights.iter_mut()) {
+            *rel = rotation * (v - pose.center_of_mass);
+            *ws = com_ws + *rel;
+            *h = above + rel.y;
+            finite &= h.is_finite();
+        }
+        if !finite {
+            let vertex = heights.iter().position(|h| !h.is_finite()).unwrap_or(0);
+            return Err(StepError::NonFiniteWaterHeight { vertex });
+        }
+        return Ok(com_ws);
+    }
     for ((v, rel), ws) in hull.vertices().iter().zip(points_rel.iter_mut()).zip(points_ws.iter_mut()) {
         *rel = rotation * (v - pose.center_of_mass);
         *ws = com_ws + *rel;
     }
-    let heights = &mut buffers.heights[..n];
     water.elevations(points_ws, time, heights)?;
     for (vertex, (h, rel)) in heights.iter_mut().zip(points_rel.iter()).enumerate() {
         if !h.is_finite() {

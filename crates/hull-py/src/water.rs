@@ -86,6 +86,12 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
             Surface::Airy(_) | Surface::Gerstner(_) => None,
         }
     }
+    fn uniform_elevation(&self) -> Option<T> {
+        match &self.surface {
+            Surface::Flat(flat) => flat.uniform_elevation(),
+            Surface::Grid(_) | Surface::Airy(_) | Surface::Gerstner(_) => None,
+        }
+    }
 }
 
 fn components<T: Real>(c: &[[f64; 4]], depth: Option<f64>, gravity: f64) -> Result<Vec<WaveComponent<T>>, WaterError> {

@@ -45,4 +45,9 @@ impl<T: Real> WaterSurface<T> for FlatWater<T> {
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         Some(Vector3::zeros())
     }
+
+    #[inline]
+    fn uniform_elevation(&self) -> Option<T> {
+        Some(self.level)
+    }
 }

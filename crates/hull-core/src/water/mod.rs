@@ -79,6 +79,14 @@ pub trait WaterSurface<T: Real> {
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         None
     }
+
+    /// `Some(level)` when the surface is the plane `η = level` (m) everywhere and at all
+    /// times (still water): the solver then computes the heights in the same loop as the
+    /// vertex transform, without a query. Must agree with [`WaterSurface::elevation`].
+    /// `None` by default.
+    fn uniform_elevation(&self) -> Option<T> {
+        None
+    }
 }
 
 impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
@@ -101,6 +109,10 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         (**self).uniform_velocity()
+    }
+    #[inline]
+    fn uniform_elevation(&self) -> Option<T> {
+        (**self).uniform_elevation()
     }
 }
 
@@ -143,6 +155,10 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.water.uniform_velocity().map(|u| u + self.current)
+    }
+    #[inline]
+    fn uniform_elevation(&self) -> Option<T> {
+        self.water.uniform_elevation()
     }
 }
 
