@@ -755,8 +755,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             speed[l] = s2.sqrt();
             v_normal[l] = vx * nx + vy * ny + vz * nz;
         }
+        // The sums are copied out of `self` and back: written through `self` they could alias
+        // what the loop reads (as far as the compiler knows), which keeps it from vectorising.
         if self.params.viscous.is_some() {
-            let sums = &mut self.lanes[0];
+            let mut sums = self.lanes[0];
             for l in 0..LANES {
                 let tx = v[0][l] - n[0][l] * v_normal[l];
                 let ty = v[1][l] - n[1][l] * v_normal[l];
@@ -764,18 +766,40 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
                 let k = if t_norm > zero && norm[l] > zero { area[l] * speed_sq[l] / t_norm } else { zero };
                 let (fx, fy, fz) = (tx * k, ty * k, tz * k);
-                add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
+                add_wrench_lane(&mut sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
-            for (_, [i, j, k], _) in batch.iter().take(count) {
-                for vertex in [i, j, k] {
-                    let s = self.points[*vertex].dot(&self.flow_direction);
-                    self.flow_extent = (self.flow_extent.0.min(s), self.flow_extent.1.max(s));
+            self.lanes[0] = sums;
+            // The wetted surface's extent along the flow, over the corners of the batch's
+            // triangles; lanes past `count` keep the empty range.
+            let d = self.flow_direction;
+            let (mut lo, mut hi) = ([T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]);
+            for l in 0..LANES {
+                for corner in 0..3 {
+                    let s = corners[3 * corner][l] * d.x
+                        + corners[3 * corner + 1][l] * d.y
+                        + corners[3 * corner + 2][l] * d.z;
+                    // Plain comparisons: the projections are finite, so NaN rules need no code.
+                    let live = l < count;
+                    lo[l] = if live && s < lo[l] { s } else { lo[l] };
+                    hi[l] = if live && s > hi[l] { s } else { hi[l] };
+                }
+            }
+            for l in 0..LANES {
+                if lo[l] < self.flow_extent.0 {
+                    self.flow_extent.0 = lo[l];
+                }
+                if hi[l] > self.flow_extent.1 {
+                    self.flow_extent.1 = hi[l];
                 }
             }
         }
         // cos θ = v̂·n: pressure drag where it is positive, suction where negative.
         let mut cos = [zero; LANES];
+        let mut g_cross_n = [[zero; LANES]; 3];
         for l in 0..LANES {
+            g_cross_n[0][l] = g[1][l] * n[2][l] - g[2][l] * n[1][l];
+            g_cross_n[1][l] = g[2][l] * n[0][l] - g[0][l] * n[2][l];
+            g_cross_n[2][l] = g[0][l] * n[1][l] - g[1][l] * n[0][l];
             cos[l] = if speed[l] > zero && norm[l] > zero { v_normal[l] / speed[l] } else { zero };
         }
         for (term, (params, inverse_reference_speed)) in [
@@ -786,17 +810,18 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         .enumerate()
         {
             let Some(p) = params else { continue };
+            let (linear, quadratic) = (p.linear, p.quadratic);
             let drag = term == 0;
             let mut falloff = [zero; LANES];
             for l in 0..LANES {
                 falloff[l] = cos[l].abs();
             }
             FalloffKind::of(p.falloff).apply(&mut falloff);
-            let sums = &mut self.lanes[term + 1];
+            let mut sums = self.lanes[term + 1];
             for l in 0..LANES {
                 let acts = if drag { cos[l] > zero } else { cos[l] < zero };
                 let s = speed[l] * inverse_reference_speed;
-                let magnitude = (p.linear * s + p.quadratic * s * s) * area[l] * falloff[l];
+                let magnitude = (linear * s + quadratic * s * s) * area[l] * falloff[l];
                 // Drag pushes against the outward normal, suction along it.
                 let signed = if !acts {
                     zero
@@ -805,9 +830,15 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 } else {
                     magnitude
                 };
-                let f = [n[0][l] * signed, n[1][l] * signed, n[2][l] * signed];
-                add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], f);
+                // F = k n and τ = g × F = k (g × n), with g × n computed once for both terms.
+                sums[0][l] += n[0][l] * signed;
+                sums[1][l] += n[1][l] * signed;
+                sums[2][l] += n[2][l] * signed;
+                sums[3][l] += g_cross_n[0][l] * signed;
+                sums[4][l] += g_cross_n[1][l] * signed;
+                sums[5][l] += g_cross_n[2][l] * signed;
             }
+            self.lanes[term + 1] = sums;
         }
         if let Some(slamming) = &self.params.slamming {
             for (l, &(t, _, _)) in batch.iter().enumerate().take(count) {
@@ -840,12 +871,20 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             self.previous_flux[t] = T::zero();
         }
         if let Some(wind) = &self.wind {
-            let [a, b, c] = indices.map(|i| &self.points[i]);
-            let doubled = (b - a).cross(&(c - a));
-            let weight = doubled.dot(&wind.direction) * T::lit(0.5);
+            let [a, b, c] = indices.map(|i| self.points[i]);
+            // Component by component (on `Vector3` temporaries the compiler shuffles three-wide
+            // lanes into four-wide registers at every step): (c·ŵ)/2 with c = (b − a) × (c − a).
+            let (ux, uy, uz) = (b.x - a.x, b.y - a.y, b.z - a.z);
+            let (vx, vy, vz) = (c.x - a.x, c.y - a.y, c.z - a.z);
+            let w = &wind.direction;
+            let weight =
+                ((uy * vz - uz * vy) * w.x + (uz * vx - ux * vz) * w.y + (ux * vy - uy * vx) * w.z) * T::lit(0.5);
             if weight > T::zero() {
+                let third = weight / T::lit(3.0);
                 self.air_weight += weight;
-                self.air_arm += (a + b + c) * (weight / T::lit(3.0));
+                self.air_arm.x += (a.x + b.x + c.x) * third;
+                self.air_arm.y += (a.y + b.y + c.y) * third;
+                self.air_arm.z += (a.z + b.z + c.z) * third;
             }
         }
     }

@@ -60,6 +60,11 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
     /// A grid of `nx × nz` nodes (at least 2 × 2) with `origin = (x₀, z₀)` (m) and `spacing`
     /// (m), over `storage` whose first `nx·nz` entries are the node heights (m). Computes
     /// the plane equations.
+    ///
+    /// Errors ([`WaterError::InvalidParameter`]) on fewer nodes, a spacing that is not finite
+    /// and positive or so small that `1/spacing` overflows (queries multiply by it), a
+    /// non-finite origin, a node height that is not finite; [`WaterError::BufferTooSmall`]
+    /// when `storage` is shorter than [`Self::storage_len`].
     pub fn new(nx: usize, nz: usize, origin: [T; 2], spacing: T, storage: S) -> Result<Self, WaterError> {
         require(nx >= 2 && nz >= 2, "shape", "the grid needs at least 2 × 2 nodes")?;
         require(spacing.is_finite() && spacing > T::zero(), "spacing", "must be finite and positive")?;
