@@ -56,7 +56,10 @@ fn guarded_forces(
 
 fn main() {
     let mode = std::env::args().nth(1).unwrap_or_else(|| "hydrostatics".into());
-    let sphere = shapes::icosphere(1.0f64, 5).unwrap();
+    // The icosphere's subdivision level (20 · 4^s triangles): 5 for the guard; smaller ones
+    // show the per-call costs when profiling by hand.
+    let subdivisions = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let sphere = shapes::icosphere(1.0f64, subdivisions).unwrap();
     let hull = OwnedHull::new(sphere.vertices().iter().map(|p| p.cast::<f32>()).collect(), sphere.triangles().to_vec())
         .unwrap();
     let view = hull.as_hull();

@@ -611,9 +611,16 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 self.viscous_sum.force += f;
                 self.viscous_sum.torque += centroid.cross(&f);
             }
+            let d = &self.flow_direction;
             for p in &piece.points {
-                let s = p.dot(&self.flow_direction);
-                self.flow_extent = (self.flow_extent.0.min(s), self.flow_extent.1.max(s));
+                let s = p.x * d.x + p.y * d.y + p.z * d.z;
+                // Plain comparisons: the projections are finite, so NaN rules need no code.
+                if s < self.flow_extent.0 {
+                    self.flow_extent.0 = s;
+                }
+                if s > self.flow_extent.1 {
+                    self.flow_extent.1 = s;
+                }
             }
         }
         if speed > T::zero() {
