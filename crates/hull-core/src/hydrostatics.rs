@@ -11,7 +11,8 @@
 //!
 //! With `c = (x₂ − x₁) × (x₃ − x₁) = 2 A n` and `M = Σd · Σx + Σ dᵢ xᵢ` these become
 //! `F = −ρ g (Σd / 6) c` and `τ = −(ρ g / 24) M × c`: no square root and no division per
-//! triangle, which is how the solver's hot loop sums them ([`PressureSums`]).
+//! triangle, which is how the solver's hot loop sums them ([`PressureSums`], and the same
+//! formulas eight triangles at a time for the triangles submerged whole).
 //!
 //! The submerged volume is never closed: the pressure on its open top is zero. In flat
 //! water, for a closed hull, the sums equal `ρ g V_sub` upward acting through the centre

@@ -2,7 +2,9 @@
 //!
 //! [`compute_hydrostatics`] runs the whole pipeline with a single pass over the hull
 //! triangles: each is cut ([`clip::cut_triangle`](crate::clip::cut_triangle)), its pieces
-//! are written to the caller's buffers and summed at once ([`PressureSums`]). The stages are
+//! are written to the caller's buffers and summed at once ([`PressureSums`]; the triangles
+//! submerged whole eight at a time, as vector code, with one accumulator per lane, so the
+//! sums agree with the stages run one by one to rounding, not bit for bit). The stages are
 //! also available alone ([`prepare_vertices`], [`clip::cut_hull`](crate::clip::cut_hull),
 //! [`hydrostatics::sum_pressure`](crate::hydrostatics::sum_pressure)) for callers and
 //! benchmarks that want one of them.
