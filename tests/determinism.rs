@@ -95,9 +95,9 @@ fn fused_step_equals_its_stages() {
     assert_eq!((n_sub, n_wl), (out.submerged_count, out.waterline_count));
     assert_eq!(&buffers.submerged[..n_sub], fused.submerged());
     assert_eq!(&buffers.waterline[..n_wl], fused.waterline());
-    // The fused step sums the triangles submerged whole in eight lanes (vector code) and
-    // the cut pieces apart, so its sums agree with the staged ones to rounding, not bit for
-    // bit: about 1e-16 of the force in f64, far inside 1e-12.
+    // The fused step sums the pieces in eight lanes (vector code, one accumulator per lane),
+    // so its sums agree with the staged ones to rounding, not bit for bit: about 1e-16 of the
+    // force in f64, far inside 1e-12.
     let (force, torque) = sum_pressure(&buffers.submerged[..n_sub], &fluid);
     assert!((force - out.force).norm() <= 1e-12 * force.norm(), "{force} {}", out.force);
     assert!((torque - out.torque).norm() <= 1e-12 * force.norm() * 1.3, "{torque} {}", out.torque);

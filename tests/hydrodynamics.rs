@@ -462,7 +462,7 @@ fn dry_vertices_are_not_asked_for_the_water_velocity() {
 
 /// The per-triangle terms recomputed from the module's formula table, piece by piece from
 /// the step's own submerged triangles, with no code shared with the solver's loop (which
-/// sums the triangles submerged whole eight at a time and the cut pieces one by one).
+/// sums the pieces eight at a time in lanes and finishes each cut triangle at its last piece).
 #[test]
 fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
     let fluid = Fluid::<f64>::sea_water();

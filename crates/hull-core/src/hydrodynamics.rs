@@ -51,9 +51,8 @@
 use nalgebra::Vector3;
 
 use crate::Real;
-use crate::clip::SubmergedTriangle;
 use crate::error::StepError;
-use crate::hydrostatics::LANES;
+use crate::hydrostatics::{LANES, LaneEntry, LaneKind};
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -370,22 +369,24 @@ struct ApparentWind<T: nalgebra::Scalar> {
     pressure: T,
 }
 
-/// The current hull triangle, as the pass needs it for interpolation and the per-triangle
-/// terms.
+/// The sums over the pieces of the cut hull triangle being batched, finished by
+/// [`HydrodynamicPass::end_cut_triangle`] at its last piece (which may fall in the next batch).
 #[derive(Clone, Copy, Debug)]
-struct CurrentTriangle<T: nalgebra::Scalar> {
-    indices: [usize; 3],
-    /// The water's velocity at the corners (per-vertex mode only), m/s.
-    water_velocity: [Vector3<T>; 3],
-    /// Barycentric solve: `e₁·e₁, e₁·e₂, e₂·e₂` and `1 / (e₁·e₁ e₂·e₂ − (e₁·e₂)²)` (zero when
-    /// the triangle is degenerate, which selects the corner mean).
-    gram: [T; 3],
-    inverse_gram_det: T,
-    /// Accumulators over its pieces.
+struct CutTriangleSums<T: nalgebra::Scalar> {
+    /// Swept-volume rate `Σ A_p (v_p·n)`, m³/s.
     flux: T,
+    /// Wetted area `Σ A_p`, m².
     area: T,
+    /// `Σ A_p g_p`, m³ (the wetted part's centroid times its area).
     moment: Vector3<T>,
+    /// `Σ A_p v_p`, m³/s (the mean velocity times the area).
     velocity: Vector3<T>,
+}
+
+impl<T: Real> CutTriangleSums<T> {
+    fn zero() -> Self {
+        Self { flux: T::zero(), area: T::zero(), moment: Vector3::zeros(), velocity: Vector3::zeros() }
+    }
 }
 
 /// The per-triangle part of the hydrodynamic terms, fed by the solver's single pass.
@@ -399,7 +400,6 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     points: &'a [Vector3<T>],
     /// Per vertex only when a term uses it (the solver builds it so).
     water_velocity: WaterVelocity<'a, T>,
-    need_water_velocity: bool,
     /// Unit direction of the relative flow at G and its speed, for the Reynolds length.
     flow_direction: Vector3<T>,
     flow_extent: (T, T),
@@ -416,11 +416,11 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     /// square root per dry triangle.
     air_weight: T,
     air_arm: Vector3<T>,
-    /// The viscous, pressure-drag and suction sums of the triangles submerged whole, by lane
-    /// (force x, y, z, torque x, y, z for each), summed as vector code in
-    /// [`HydrodynamicPass::whole_triangles`] and reduced in [`HydrodynamicPass::finish`].
+    /// The viscous, pressure-drag and suction sums, by lane (force x, y, z, torque x, y, z
+    /// for each), summed as vector code in [`HydrodynamicPass::submerged_batch`] and reduced
+    /// in [`HydrodynamicPass::finish`].
     lanes: Box3Lanes<T>,
-    triangle: CurrentTriangle<T>,
+    triangle: CutTriangleSums<T>,
 }
 
 /// Per-lane wrench sums of three terms: `[term][component]`, components `F_x, F_y, F_z,
@@ -462,6 +462,37 @@ impl<T: Real> FalloffKind<T> {
             Self::Square => x.iter_mut().for_each(|v| *v *= *v),
             Self::Power(f) => x.iter_mut().for_each(|v| *v = v.powf(f)),
         }
+    }
+}
+
+/// The water's velocity at `point` (relative to G) on the hull triangle with vertex indices
+/// `vertices`: the barycentric interpolation of the corners' velocities (their mean for a
+/// triangle submerged whole, whose centroid is the point, and for a degenerate triangle).
+#[inline(always)]
+fn interpolate<T: Real>(
+    points: &[Vector3<T>],
+    velocities: &[Vector3<T>],
+    vertices: [usize; 3],
+    kind: LaneKind,
+    point: &Vector3<T>,
+) -> Vector3<T> {
+    let [ua, ub, uc] = vertices.map(|i| velocities[i]);
+    let mean = (ua + ub + uc) / T::lit(3.0);
+    if kind == LaneKind::Whole {
+        return mean;
+    }
+    let [a, b, c] = vertices.map(|i| points[i]);
+    let (e1, e2, q) = (b - a, c - a, point - a);
+    let (g11, g12, g22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
+    // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean.
+    let det = g11 * g22 - g12 * g12;
+    if det > T::zero() {
+        let (q1, q2) = (q.dot(&e1), q.dot(&e2));
+        let wb = (g22 * q1 - g12 * q2) / det;
+        let wc = (g11 * q2 - g12 * q1) / det;
+        ua + (ub - ua) * wb + (uc - ua) * wc
+    } else {
+        mean
     }
 }
 
@@ -516,7 +547,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             previous_flux,
             points,
             water_velocity,
-            need_water_velocity: params.needs_water_velocity(),
             flow_direction,
             flow_extent: (T::max_value().unwrap_or(zero), T::min_value().unwrap_or(zero)),
             inverse_reference_speed: [inverse_speed(&params.pressure_drag), inverse_speed(&params.suction)],
@@ -528,199 +558,40 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             air_weight: zero,
             air_arm: Vector3::zeros(),
             lanes: [[[zero; LANES]; 6]; 3],
-            triangle: CurrentTriangle {
-                indices: [0; 3],
-                water_velocity: [Vector3::zeros(); 3],
-                gram: [zero; 3],
-                inverse_gram_det: zero,
-                flux: zero,
-                area: zero,
-                moment: Vector3::zeros(),
-                velocity: Vector3::zeros(),
-            },
+            triangle: CutTriangleSums::zero(),
         }
     }
 
-    /// Before the pieces of the hull triangle with vertex `indices`.
-    #[inline(always)]
-    pub(crate) fn begin_triangle(&mut self, indices: [usize; 3]) {
-        let zero = T::zero();
-        let tri = &mut self.triangle;
-        tri.indices = indices;
-        tri.flux = zero;
-        tri.area = zero;
-        tri.moment = Vector3::zeros();
-        tri.velocity = Vector3::zeros();
-        if let WaterVelocity::PerVertex(velocities) = self.water_velocity {
-            let [a, b, c] = indices.map(|i| &self.points[i]);
-            let (e1, e2) = (b - a, c - a);
-            tri.water_velocity = indices.map(|i| velocities[i]);
-            let gram = [e1.dot(&e1), e1.dot(&e2), e2.dot(&e2)];
-            let det = gram[0] * gram[2] - gram[1] * gram[1];
-            tri.gram = gram;
-            // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean.
-            tri.inverse_gram_det = if det > zero { T::one() / det } else { zero };
-        }
-    }
-
-    /// The water's velocity at `point` (relative to G) of the current triangle: the
-    /// barycentric interpolation of its corners' velocities.
-    #[inline(always)]
-    fn water_velocity_at(&self, point: &Vector3<T>) -> Vector3<T> {
-        let tri = &self.triangle;
-        match self.water_velocity {
-            WaterVelocity::Uniform(u) => u,
-            WaterVelocity::PerVertex(_) => {
-                let [ua, ub, uc] = &tri.water_velocity;
-                if tri.inverse_gram_det == T::zero() {
-                    return (ua + ub + uc) / T::lit(3.0);
-                }
-                let [a, b, c] = tri.indices.map(|i| &self.points[i]);
-                let q = point - a;
-                let (e1, e2) = (b - a, c - a);
-                let (q1, q2) = (q.dot(&e1), q.dot(&e2));
-                let [g11, g12, g22] = tri.gram;
-                let wb = (g22 * q1 - g12 * q2) * tri.inverse_gram_det;
-                let wc = (g11 * q2 - g12 * q1) * tri.inverse_gram_det;
-                ua + (ub - ua) * wb + (uc - ua) * wc
-            }
-        }
-    }
-
-    /// One submerged piece, with `c = 2 A n` and `|c|`.
-    #[inline(always)]
-    pub(crate) fn piece(&mut self, piece: &SubmergedTriangle<T>, doubled_area: &Vector3<T>, doubled_area_norm: T) {
-        let area = doubled_area_norm * T::lit(0.5);
-        let centroid = piece.centroid();
-        if !self.need_water_velocity || doubled_area_norm <= T::zero() {
-            self.triangle.area += area;
-            self.triangle.moment += centroid * area;
-            return;
-        }
-        let normal = doubled_area * (T::one() / doubled_area_norm);
-        let water_velocity = self.water_velocity_at(&centroid);
-        let v = self.motion.linear_velocity + self.motion.angular_velocity.cross(&centroid) - water_velocity;
-        let speed_sq = v.norm_squared();
-        let speed = speed_sq.sqrt();
-        let v_normal = v.dot(&normal);
-        if self.params.viscous.is_some() {
-            let tangential = v - normal * v_normal;
-            let t_norm = tangential.norm();
-            if t_norm > T::zero() {
-                let f = tangential * (area * speed_sq / t_norm);
-                self.viscous_sum.force += f;
-                self.viscous_sum.torque += centroid.cross(&f);
-            }
-            let d = &self.flow_direction;
-            for p in &piece.points {
-                let s = p.x * d.x + p.y * d.y + p.z * d.z;
-                // Plain comparisons: the projections are finite, so NaN rules need no code.
-                if s < self.flow_extent.0 {
-                    self.flow_extent.0 = s;
-                }
-                if s > self.flow_extent.1 {
-                    self.flow_extent.1 = s;
-                }
-            }
-        }
-        if speed > T::zero() {
-            let cos_theta = v_normal / speed;
-            let (term, inverse_reference_speed, sum, sign) = if cos_theta > T::zero() {
-                (&self.params.pressure_drag, self.inverse_reference_speed[0], &mut self.pressure_drag, -T::one())
-            } else {
-                (&self.params.suction, self.inverse_reference_speed[1], &mut self.suction, T::one())
-            };
-            if let Some(p) = term
-                && cos_theta != T::zero()
-            {
-                let f = normal * (sign * p.magnitude_scaled(speed * inverse_reference_speed, area, cos_theta.abs()));
-                sum.force += f;
-                sum.torque += centroid.cross(&f);
-            }
-        }
-        let tri = &mut self.triangle;
-        tri.flux += area * v_normal;
-        tri.area += area;
-        tri.moment += centroid * area;
-        tri.velocity += v * area;
-    }
-
-    /// After the pieces of hull triangle `t`. `whole` is the triangle's `c = (b − a) × (c − a)`
-    /// and `|c|` when it was submerged whole (its one piece computed them already).
-    #[inline(always)]
-    pub(crate) fn end_triangle(&mut self, t: usize, whole: Option<(Vector3<T>, T)>) {
-        if self.params.slamming.is_none() && self.wind.is_none() {
-            return;
-        }
-        let zero = T::zero();
-        let (doubled_area, doubled_area_norm) = whole.unwrap_or_else(|| {
-            let [a, b, c] = self.triangle.indices.map(|i| &self.points[i]);
-            let doubled = (b - a).cross(&(c - a));
-            (doubled, doubled.norm())
-        });
-        let tri = &self.triangle;
-        let full_area = doubled_area_norm * T::lit(0.5);
-        if let Some(s) = &self.params.slamming {
-            let previous = self.previous_flux[t];
-            // NaN marks "no history yet" (the first step): record only.
-            if previous.is_finite() && tri.area > zero && full_area > zero {
-                let gamma = (tri.flux - previous) / (full_area * self.dt);
-                let mean_velocity = tri.velocity / tri.area;
-                let speed = mean_velocity.norm();
-                let normal = doubled_area / doubled_area_norm;
-                if gamma > zero && speed > zero {
-                    let cos_theta = mean_velocity.dot(&normal) / speed;
-                    if cos_theta > zero {
-                        let ramp = falloff_pow((gamma / s.max_acceleration).min(T::one()), s.power);
-                        let stopping =
-                            self.motion.mass * speed * (T::lit(2.0) * tri.area / self.hull_area) / s.stopping_time;
-                        let f = mean_velocity * (-(ramp * cos_theta * stopping) / speed);
-                        let at = tri.moment / tri.area;
-                        self.slamming.force += f;
-                        self.slamming.torque += at.cross(&f);
-                    }
-                }
-            }
-            self.previous_flux[t] = tri.flux;
-        }
-        if let Some(wind) = &self.wind {
-            let dry_area = full_area - tri.area;
-            if dry_area > full_area * T::lit(1e-9) && doubled_area_norm > zero {
-                let facing = doubled_area.dot(&wind.direction) / doubled_area_norm;
-                if facing > zero {
-                    // w = facing · A_dry, and w · r_dry = facing (A centroid − moment_wet).
-                    let [a, b, c] = tri.indices.map(|i| &self.points[i]);
-                    let centroid = (a + b + c) / T::lit(3.0);
-                    self.air_weight += facing * dry_area;
-                    self.air_arm += (centroid * full_area - tri.moment) * facing;
-                }
-            }
-        }
-    }
-
-    /// Triangles submerged whole, [`LANES`] at a time, as the hot loop batched them
-    /// (`corners` and `area_vectors` from [`WholeTriangleLanes`], `batch` their triangle and
-    /// vertex indices, the first `count` valid; the other lanes are zero and add nothing).
+    /// A batch of submerged pieces, [`LANES`] at a time, as the hot loop gathered them
+    /// (`corners` and `area_vectors` from [`SubmergedLanes`], `entries` what each lane is, the
+    /// first `count` valid; the other lanes are zero and add nothing).
     ///
-    /// The same terms as [`Self::piece`] and [`Self::end_triangle`] for a triangle that is
-    /// its own single piece, written lane by lane so that the compiler vectorises them: the
-    /// water velocity at the centroid is the mean of the corners' (barycentric weights ⅓),
-    /// and the slamming and flow-extent updates, which branch, run per triangle after.
+    /// The per-piece terms are written lane by lane so that the compiler vectorises them:
+    /// centroid, unit normal, relative velocity, viscous, pressure drag and suction. The
+    /// water's velocity at a piece's centroid is the barycentric interpolation of the hull
+    /// triangle's corners (for a triangle submerged whole, their mean). Then, per entry, the
+    /// slamming history: a triangle submerged whole is its own single piece; the pieces of a
+    /// cut triangle are summed until its last one ([`Self::end_cut_triangle`]).
     #[inline(always)]
-    pub(crate) fn whole_triangles(
+    pub(crate) fn submerged_batch(
         &mut self,
         corners: &[[T; LANES]; 9],
         area_vectors: &[[T; LANES]; 4],
-        batch: &[(usize, [usize; 3], usize); LANES],
+        entries: &[LaneEntry; LANES],
         count: usize,
     ) {
-        if !self.need_water_velocity {
-            return;
-        }
         let zero = T::zero();
         let one = T::one();
         let third = T::lit(1.0 / 3.0);
         let half = T::lit(0.5);
+        let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
+        let [px, py, pz, norm] = area_vectors;
+        let mut g = [[zero; LANES]; 3];
+        for l in 0..LANES {
+            g[0][l] = (ax[l] + bx[l] + cx[l]) * third;
+            g[1][l] = (ay[l] + by[l] + cy[l]) * third;
+            g[2][l] = (az[l] + bz[l] + cz[l]) * third;
+        }
         let mut water = [[zero; LANES]; 3];
         match self.water_velocity {
             WaterVelocity::Uniform(u) => {
@@ -729,32 +600,28 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 }
             }
             WaterVelocity::PerVertex(velocities) => {
-                for (l, (_, [i, j, k], _)) in batch.iter().enumerate().take(count) {
-                    let mean = (velocities[*i] + velocities[*j] + velocities[*k]) * third;
-                    (water[0][l], water[1][l], water[2][l]) = (mean.x, mean.y, mean.z);
+                for (l, entry) in entries.iter().enumerate().take(count) {
+                    let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
+                    let u = interpolate(self.points, velocities, entry.vertices, entry.kind, &at);
+                    (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
                 }
             }
         }
-        let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
-        let [px, py, pz, norm] = area_vectors;
         let (vg, w) = (self.motion.linear_velocity, self.motion.angular_velocity);
-        // Kinematics per lane: centroid g, unit normal n, area A, relative velocity v,
-        // speed |v| and normal speed v·n.
-        let mut g = [[zero; LANES]; 3];
+        // Kinematics per lane: unit normal n, area A, relative velocity v, speed |v| and
+        // normal speed v·n.
         let mut n = [[zero; LANES]; 3];
         let mut v = [[zero; LANES]; 3];
         let (mut area, mut speed_sq, mut speed, mut v_normal) =
             ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
         for l in 0..LANES {
-            let (gx, gy, gz) =
-                ((ax[l] + bx[l] + cx[l]) * third, (ay[l] + by[l] + cy[l]) * third, (az[l] + bz[l] + cz[l]) * third);
+            let (gx, gy, gz) = (g[0][l], g[1][l], g[2][l]);
             let inverse = if norm[l] > zero { one / norm[l] } else { zero };
             let (nx, ny, nz) = (px[l] * inverse, py[l] * inverse, pz[l] * inverse);
             let vx = vg.x + (w.y * gz - w.z * gy) - water[0][l];
             let vy = vg.y + (w.z * gx - w.x * gz) - water[1][l];
             let vz = vg.z + (w.x * gy - w.y * gx) - water[2][l];
             let s2 = vx * vx + vy * vy + vz * vz;
-            (g[0][l], g[1][l], g[2][l]) = (gx, gy, gz);
             (n[0][l], n[1][l], n[2][l]) = (nx, ny, nz);
             (v[0][l], v[1][l], v[2][l]) = (vx, vy, vz);
             area[l] = norm[l] * half;
@@ -776,8 +643,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 add_wrench_lane(&mut sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
             self.lanes[0] = sums;
-            // The wetted surface's extent along the flow, over the corners of the batch's
-            // triangles; lanes past `count` keep the empty range.
+            // The wetted surface's extent along the flow, over the pieces' corners; lanes past
+            // `count` keep the empty range.
             let d = self.flow_direction;
             let (mut lo, mut hi) = ([T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]);
             for l in 0..LANES {
@@ -847,23 +714,104 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             self.lanes[term + 1] = sums;
         }
-        if let Some(slamming) = &self.params.slamming {
-            for (l, &(t, _, _)) in batch.iter().enumerate().take(count) {
-                let flux = area[l] * v_normal[l];
-                let previous = self.previous_flux[t];
-                self.previous_flux[t] = flux;
-                if !(previous.is_finite() && area[l] > zero) {
-                    continue;
+        let slamming = self.params.slamming.is_some();
+        if !slamming && self.wind.is_none() {
+            return;
+        }
+        for (l, entry) in entries.iter().enumerate().take(count) {
+            let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
+            let velocity = Vector3::new(v[0][l], v[1][l], v[2][l]);
+            let flux = area[l] * v_normal[l];
+            match entry.kind {
+                // A triangle submerged whole: its own single piece, and no dry part for the
+                // wind.
+                LaneKind::Whole => {
+                    if slamming {
+                        let previous = core::mem::replace(&mut self.previous_flux[entry.triangle], flux);
+                        if area[l] > zero && speed[l] > zero && cos[l] > zero {
+                            self.slam(flux, previous, area[l], area[l], speed[l], cos[l], &velocity, &at);
+                        }
+                    }
                 }
-                let gamma = (flux - previous) / (area[l] * self.dt);
-                if gamma > zero && speed[l] > zero && cos[l] > zero {
-                    let ramp = falloff_pow((gamma / slamming.max_acceleration).min(one), slamming.power);
-                    let stopping =
-                        self.motion.mass * speed[l] * (T::lit(2.0) * area[l] / self.hull_area) / slamming.stopping_time;
-                    let velocity = Vector3::new(v[0][l], v[1][l], v[2][l]);
-                    let f = velocity * (-(ramp * cos[l] * stopping) / speed[l]);
-                    self.slamming.force += f;
-                    self.slamming.torque += Vector3::new(g[0][l], g[1][l], g[2][l]).cross(&f);
+                LaneKind::Piece | LaneKind::LastPiece => {
+                    let sums = &mut self.triangle;
+                    sums.flux += flux;
+                    sums.area += area[l];
+                    sums.moment += at * area[l];
+                    sums.velocity += velocity * area[l];
+                    if entry.kind == LaneKind::LastPiece {
+                        self.end_cut_triangle(entry.triangle, entry.vertices);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The slamming force on a hull triangle whose wetted part (area `wet_area`, centroid
+    /// `at`) moves at `velocity` (speed `speed`, `cos θ` to the outward normal), from its
+    /// swept-volume rate `flux` and the previous step's `previous` (NaN: no history yet, record
+    /// only). `full_area` is the whole triangle's area.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn slam(
+        &mut self,
+        flux: T,
+        previous: T,
+        wet_area: T,
+        full_area: T,
+        speed: T,
+        cos_theta: T,
+        velocity: &Vector3<T>,
+        at: &Vector3<T>,
+    ) {
+        let Some(s) = &self.params.slamming else { return };
+        let zero = T::zero();
+        if !previous.is_finite() {
+            return;
+        }
+        let gamma = (flux - previous) / (full_area * self.dt);
+        if gamma > zero {
+            let ramp = falloff_pow((gamma / s.max_acceleration).min(T::one()), s.power);
+            let stopping = self.motion.mass * speed * (T::lit(2.0) * wet_area / self.hull_area) / s.stopping_time;
+            let f = velocity * (-(ramp * cos_theta * stopping) / speed);
+            self.slamming.force += f;
+            self.slamming.torque += at.cross(&f);
+        }
+    }
+
+    /// The end of a cut hull triangle `t` (vertex indices `vertices`), after its last piece:
+    /// its slamming from the pieces' sums, and the air on its dry part.
+    #[inline(always)]
+    fn end_cut_triangle(&mut self, t: usize, vertices: [usize; 3]) {
+        let zero = T::zero();
+        let [a, b, c] = vertices.map(|i| self.points[i]);
+        let doubled_area = (b - a).cross(&(c - a));
+        let doubled_area_norm = doubled_area.norm();
+        let full_area = doubled_area_norm * T::lit(0.5);
+        let sums = self.triangle;
+        self.triangle = CutTriangleSums::zero();
+        if self.params.slamming.is_some() {
+            let previous = core::mem::replace(&mut self.previous_flux[t], sums.flux);
+            if sums.area > zero && full_area > zero {
+                let mean_velocity = sums.velocity / sums.area;
+                let speed = mean_velocity.norm();
+                let cos_theta =
+                    if speed > zero { mean_velocity.dot(&doubled_area) / (speed * doubled_area_norm) } else { zero };
+                if cos_theta > zero {
+                    let at = sums.moment / sums.area;
+                    self.slam(sums.flux, previous, sums.area, full_area, speed, cos_theta, &mean_velocity, &at);
+                }
+            }
+        }
+        if let Some(wind) = &self.wind {
+            let dry_area = full_area - sums.area;
+            if dry_area > full_area * T::lit(1e-9) && doubled_area_norm > zero {
+                let facing = doubled_area.dot(&wind.direction) / doubled_area_norm;
+                if facing > zero {
+                    // w = facing · A_dry, and w · r_dry = facing (A centroid − moment_wet).
+                    let centroid = (a + b + c) / T::lit(3.0);
+                    self.air_weight += facing * dry_area;
+                    self.air_arm += (centroid * full_area - sums.moment) * facing;
                 }
             }
         }

@@ -12,7 +12,7 @@
 //! With `c = (x₂ − x₁) × (x₃ − x₁) = 2 A n` and `M = Σd · Σx + Σ dᵢ xᵢ` these become
 //! `F = −ρ g (Σd / 6) c` and `τ = −(ρ g / 24) M × c`: no square root and no division per
 //! triangle, which is how the solver's hot loop sums them ([`PressureSums`], and the same
-//! formulas eight triangles at a time for the triangles submerged whole).
+//! formulas eight pieces at a time as vector code).
 //!
 //! The submerged volume is never closed: the pressure on its open top is zero. In flat
 //! water, for a closed hull, the sums equal `ρ g V_sub` upward acting through the centre
@@ -145,7 +145,7 @@ impl<T: Real> PressureSums<T> {
 }
 
 impl<T: Real> PressureSums<T> {
-    /// Adds sums taken elsewhere (the lane sums of [`WholeTriangleLanes`]).
+    /// Adds sums taken elsewhere (the lane sums of [`SubmergedLanes`]).
     #[inline(always)]
     pub(crate) fn merge(&mut self, force: Vector3<T>, torque: Vector3<T>) {
         self.force += force;
@@ -153,17 +153,43 @@ impl<T: Real> PressureSums<T> {
     }
 }
 
-/// How many triangles [`WholeTriangleLanes`] sums at once: eight `f32` fill two SSE or one
-/// AVX register per operation, eight `f64` four or two.
+/// How many pieces [`SubmergedLanes`] sums at once: eight `f32` fill two SSE or one AVX
+/// register per operation, eight `f64` four or two.
 pub(crate) const LANES: usize = 8;
 
-/// The pressure sums of triangles submerged whole, in structure-of-arrays form: the hot
-/// loop gathers up to [`LANES`] such triangles (the common case on a floating hull, with
-/// the dry ones) and sums them in one pass the compiler turns into vector code, with one
-/// accumulator per lane (which also breaks the chain of dependent additions). The formulas
-/// are [`PressureSums::add`]'s; lanes past `len` are zero and add nothing.
+/// What a lane of [`SubmergedLanes`] holds besides its geometry.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LaneEntry {
+    /// The hull triangle it is (or was cut from).
+    pub(crate) triangle: usize,
+    /// That triangle's vertex indices.
+    pub(crate) vertices: [usize; 3],
+    pub(crate) kind: LaneKind,
+}
+
+impl LaneEntry {
+    pub(crate) const EMPTY: Self = Self { triangle: 0, vertices: [0; 3], kind: LaneKind::Whole };
+}
+
+/// Whether a lane holds a hull triangle submerged whole or a piece of a cut one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LaneKind {
+    /// The hull triangle itself, all of it under water.
+    Whole,
+    /// A piece of a cut triangle, with another piece of it to come.
+    Piece,
+    /// The last piece of a cut triangle.
+    LastPiece,
+}
+
+/// The pressure sums of submerged pieces in structure-of-arrays form: the hot loop gathers
+/// up to [`LANES`] pieces (mostly hull triangles submerged whole, the common case on a
+/// floating hull with the dry ones) and sums them in one pass the compiler turns into
+/// vector code, with one accumulator per lane (which also breaks the chain of dependent
+/// additions). The formulas are [`PressureSums::add`]'s; lanes past `len` are zero and add
+/// nothing.
 #[derive(Clone, Debug)]
-pub(crate) struct WholeTriangleLanes<T> {
+pub(crate) struct SubmergedLanes<T> {
     /// Triangles gathered so far.
     pub(crate) len: usize,
     /// Corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]`, one array per coordinate, m.
@@ -179,7 +205,7 @@ pub(crate) struct WholeTriangleLanes<T> {
     pub(crate) area_vectors: [[T; LANES]; 4],
 }
 
-impl<T: Real> WholeTriangleLanes<T> {
+impl<T: Real> SubmergedLanes<T> {
     pub(crate) fn new() -> Self {
         let zero = [T::zero(); LANES];
         Self {
@@ -193,7 +219,7 @@ impl<T: Real> WholeTriangleLanes<T> {
         }
     }
 
-    /// Adds a triangle with corners `p` and depths `d` to the batch (`len < LANES`).
+    /// Adds a piece with corners `p` and depths `d` to the batch (`len < LANES`).
     #[inline(always)]
     pub(crate) fn push(&mut self, p: &[Vector3<T>; 3], d: [T; 3]) {
         let l = self.len % LANES;

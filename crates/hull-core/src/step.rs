@@ -2,9 +2,9 @@
 //!
 //! [`compute_hydrostatics`] runs the whole pipeline with a single pass over the hull
 //! triangles: each is cut ([`clip::cut_triangle`](crate::clip::cut_triangle)), its pieces
-//! are written to the caller's buffers and summed at once ([`PressureSums`]; the triangles
-//! submerged whole eight at a time, as vector code, with one accumulator per lane, so the
-//! sums agree with the stages run one by one to rounding, not bit for bit). The stages are
+//! are written to the caller's buffers and summed at once (the formulas of [`PressureSums`],
+//! eight pieces at a time as vector code, with one accumulator per lane, so the sums agree
+//! with the stages run one by one to rounding, not bit for bit). The stages are
 //! also available alone ([`prepare_vertices`], [`clip::cut_hull`](crate::clip::cut_hull),
 //! [`hydrostatics::sum_pressure`](crate::hydrostatics::sum_pressure)) for callers and
 //! benchmarks that want one of them.
@@ -26,7 +26,7 @@ use crate::hull::Hull;
 use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
 };
-use crate::hydrostatics::{Fluid, LANES, PressureSums, WholeTriangleLanes};
+use crate::hydrostatics::{Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes};
 use crate::water::WaterSurface;
 
 /// Where a body is: its pose and its centre of mass.
@@ -200,78 +200,49 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
     Ok(com_ws)
 }
 
-/// What the single pass over the hull triangles hands each piece and triangle to.
+/// What the single pass over the hull triangles hands its pieces and dry triangles to.
 ///
 /// The hydrostatic-only path uses `()`, whose empty methods compile away, so switching the
 /// hydrodynamic terms off costs nothing in the loop.
 trait PassVisitor<T: Real> {
     /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
     const VISITS_DRY: bool;
-    /// Triangles submerged whole, a batch at a time (see [`HydrodynamicPass::whole_triangles`]).
-    fn whole_triangles(
+    /// A batch of submerged pieces (see [`HydrodynamicPass::submerged_batch`]).
+    fn submerged_batch(
         &mut self,
         corners: &[[T; LANES]; 9],
         area_vectors: &[[T; LANES]; 4],
-        batch: &[(usize, [usize; 3], usize); LANES],
+        entries: &[LaneEntry; LANES],
         count: usize,
     );
-    fn begin_triangle(&mut self, indices: [usize; 3]);
-    /// A triangle with every vertex at or above the surface (no begin, piece or end).
+    /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
-    fn piece(&mut self, piece: &SubmergedTriangle<T>, doubled_area: &Vector3<T>, doubled_area_norm: T);
-    /// `whole`: the triangle's doubled area vector and its norm when it was submerged whole.
-    fn end_triangle(&mut self, t: usize, whole: Option<(Vector3<T>, T)>);
 }
 
 impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
     #[inline(always)]
-    fn whole_triangles(
-        &mut self,
-        _: &[[T; LANES]; 9],
-        _: &[[T; LANES]; 4],
-        _: &[(usize, [usize; 3], usize); LANES],
-        _: usize,
-    ) {
-    }
-    #[inline(always)]
-    fn begin_triangle(&mut self, _: [usize; 3]) {}
+    fn submerged_batch(&mut self, _: &[[T; LANES]; 9], _: &[[T; LANES]; 4], _: &[LaneEntry; LANES], _: usize) {}
     #[inline(always)]
     fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
-    #[inline(always)]
-    fn piece(&mut self, _: &SubmergedTriangle<T>, _: &Vector3<T>, _: T) {}
-    #[inline(always)]
-    fn end_triangle(&mut self, _: usize, _: Option<(Vector3<T>, T)>) {}
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
     const VISITS_DRY: bool = true;
     #[inline(always)]
-    fn whole_triangles(
+    fn submerged_batch(
         &mut self,
         corners: &[[T; LANES]; 9],
         area_vectors: &[[T; LANES]; 4],
-        batch: &[(usize, [usize; 3], usize); LANES],
+        entries: &[LaneEntry; LANES],
         count: usize,
     ) {
-        HydrodynamicPass::whole_triangles(self, corners, area_vectors, batch, count);
-    }
-    #[inline(always)]
-    fn begin_triangle(&mut self, indices: [usize; 3]) {
-        HydrodynamicPass::begin_triangle(self, indices);
+        HydrodynamicPass::submerged_batch(self, corners, area_vectors, entries, count);
     }
     #[inline(always)]
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
         HydrodynamicPass::dry_triangle(self, t, indices);
-    }
-    #[inline(always)]
-    fn piece(&mut self, piece: &SubmergedTriangle<T>, doubled_area: &Vector3<T>, doubled_area_norm: T) {
-        HydrodynamicPass::piece(self, piece, doubled_area, doubled_area_norm);
-    }
-    #[inline(always)]
-    fn end_triangle(&mut self, t: usize, whole: Option<(Vector3<T>, T)>) {
-        HydrodynamicPass::end_triangle(self, t, whole);
     }
 }
 
@@ -285,15 +256,14 @@ struct PassTotals<T: Real> {
 }
 
 /// The single pass: cut every triangle, write its pieces and segment, sum the pressure and
-/// hand each piece to the visitor.
+/// hand the pieces to the visitor.
 ///
 /// Written for speed, because it is the hot loop: the points and heights are resliced to one
 /// length so that one bounds check covers both; a dry triangle costs its three heights and a
-/// compare; triangles submerged whole (the other common case) are written at once and
-/// summed [`LANES`] at a time as vector code ([`WholeTriangleLanes`]); only the few
-/// triangles the surface crosses go through [`cut_triangle`]. The visitor sees a whole
-/// triangle when its batch is summed, so it sees the triangles in a fixed order that is not
-/// their index order.
+/// compare; every submerged piece (mostly whole triangles, the other common case; the few
+/// triangles the surface crosses are cut by [`cut_triangle`]) is written to the output and
+/// gathered into [`SubmergedLanes`], which sums [`LANES`] at a time as vector code and hands
+/// the batch to the visitor. The order of the sums is fixed by the triangle order.
 #[inline(always)]
 fn fused_pass<T: Real, V: PassVisitor<T>>(
     triangles: &[[u32; 3]],
@@ -313,9 +283,8 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
         submerged_count: 0,
         waterline_count: 0,
     };
-    let mut lanes = WholeTriangleLanes::new();
-    // What the visitor needs of each batched triangle: its index, corners and piece.
-    let mut batched = [(0usize, [0usize; 3], 0usize); LANES];
+    let mut lanes = SubmergedLanes::new();
+    let mut entries = [LaneEntry::EMPTY; LANES];
     for (t, tri) in triangles.iter().enumerate() {
         let [i, j, k] = tri.map(|v| v as usize);
         let h = [heights[i], heights[j], heights[k]];
@@ -327,38 +296,42 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
             continue;
         }
         let p = [points[i], points[j], points[k]];
+        let vertices = [i, j, k];
+        let mut batch = Batch {
+            lanes: &mut lanes,
+            entries: &mut entries,
+            submerged: &mut *submerged,
+            visitor: &mut *visitor,
+            _output: core::marker::PhantomData,
+        };
         if below == 0b111 {
             let depths = [-h[0], -h[1], -h[2]];
-            let index = totals.submerged_count;
-            submerged[index] = SubmergedTriangle { points: p, depths, source: t as u32 };
-            totals.submerged_count += 1;
-            batched[lanes.len % LANES] = (t, [i, j, k], index);
-            lanes.push(&p, depths);
-            if lanes.len == LANES {
-                sum_whole_triangles(&mut lanes, &batched, submerged, visitor);
-            }
+            batch.push(
+                SubmergedTriangle { points: p, depths, source: t as u32 },
+                t,
+                vertices,
+                LaneKind::Whole,
+                &mut totals,
+            );
             continue;
         }
-        visitor.begin_triangle([i, j, k]);
-        let whole = match cut_triangle(p, h, t as u32) {
-            TriangleCut::Dry => None,
-            TriangleCut::Submerged(piece) => Some(add_piece(piece, &mut totals, visitor, submerged)),
+        match cut_triangle(p, h, t as u32) {
+            TriangleCut::Dry => {}
+            // Two corners under water and the third exactly on the surface: the triangle itself.
+            TriangleCut::Submerged(piece) => batch.push(piece, t, vertices, LaneKind::Whole, &mut totals),
             TriangleCut::OneBelow { piece, waterline: segment } => {
-                add_piece(piece, &mut totals, visitor, submerged);
+                batch.push(piece, t, vertices, LaneKind::LastPiece, &mut totals);
                 add_segment(segment, &mut totals, waterline);
-                None
             }
             TriangleCut::TwoBelow { pieces, waterline: segment } => {
-                add_piece(pieces[0], &mut totals, visitor, submerged);
-                add_piece(pieces[1], &mut totals, visitor, submerged);
+                batch.push(pieces[0], t, vertices, LaneKind::Piece, &mut totals);
+                batch.push(pieces[1], t, vertices, LaneKind::LastPiece, &mut totals);
                 add_segment(segment, &mut totals, waterline);
-                None
             }
-        };
-        visitor.end_triangle(t, whole);
+        }
     }
     if lanes.len > 0 {
-        sum_whole_triangles(&mut lanes, &batched, submerged, visitor);
+        flush(&mut lanes, &entries, visitor);
     }
     let (force, torque, doubled_area) = lanes.totals();
     totals.pressure.merge(force, torque);
@@ -366,38 +339,42 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
     totals
 }
 
-/// Sums a batch of triangles submerged whole and hands each to the visitor, with its
-/// doubled area vector.
-#[inline(always)]
-fn sum_whole_triangles<T: Real, V: PassVisitor<T>>(
-    lanes: &mut WholeTriangleLanes<T>,
-    batched: &[(usize, [usize; 3], usize); LANES],
-    submerged: &[SubmergedTriangle<T>],
-    visitor: &mut V,
-) {
-    let count = lanes.len;
-    lanes.sum_batch();
-    let _ = submerged;
-    visitor.whole_triangles(lanes.corners(), &lanes.area_vectors, batched, count);
+/// Where a submerged piece goes: the output buffer and the lanes, which are summed and
+/// handed to the visitor when full.
+struct Batch<'a, 'b, T: Real, V> {
+    lanes: &'a mut SubmergedLanes<T>,
+    entries: &'a mut [LaneEntry; LANES],
+    submerged: &'a mut [SubmergedTriangle<T>],
+    visitor: &'a mut V,
+    _output: core::marker::PhantomData<&'b ()>,
 }
 
-/// Sums one submerged piece and stores it (inlined: a closure here was not). Returns its
-/// doubled area vector `c` and `|c|`.
+impl<T: Real, V: PassVisitor<T>> Batch<'_, '_, T, V> {
+    #[inline(always)]
+    fn push(
+        &mut self,
+        piece: SubmergedTriangle<T>,
+        t: usize,
+        vertices: [usize; 3],
+        kind: LaneKind,
+        totals: &mut PassTotals<T>,
+    ) {
+        self.submerged[totals.submerged_count] = piece;
+        totals.submerged_count += 1;
+        self.entries[self.lanes.len % LANES] = LaneEntry { triangle: t, vertices, kind };
+        self.lanes.push(&piece.points, piece.depths);
+        if self.lanes.len == LANES {
+            flush(self.lanes, self.entries, self.visitor);
+        }
+    }
+}
+
+/// Sums the gathered pieces and hands them to the visitor.
 #[inline(always)]
-fn add_piece<T: Real, V: PassVisitor<T>>(
-    piece: SubmergedTriangle<T>,
-    totals: &mut PassTotals<T>,
-    visitor: &mut V,
-    submerged: &mut [SubmergedTriangle<T>],
-) -> (Vector3<T>, T) {
-    let c = piece.doubled_area_vector();
-    let c_norm = c.norm();
-    totals.pressure.add(&piece, &c);
-    totals.doubled_area += c_norm;
-    visitor.piece(&piece, &c, c_norm);
-    submerged[totals.submerged_count] = piece;
-    totals.submerged_count += 1;
-    (c, c_norm)
+fn flush<T: Real, V: PassVisitor<T>>(lanes: &mut SubmergedLanes<T>, entries: &[LaneEntry; LANES], visitor: &mut V) {
+    let count = lanes.len;
+    lanes.sum_batch();
+    visitor.submerged_batch(lanes.corners(), &lanes.area_vectors, entries, count);
 }
 
 /// Sums one waterline segment and stores it.
