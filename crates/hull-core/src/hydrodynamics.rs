@@ -52,7 +52,7 @@ use nalgebra::Vector3;
 
 use crate::Real;
 use crate::error::StepError;
-use crate::hydrostatics::{LANES, LaneEntry, LaneKind};
+use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes};
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -562,8 +562,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// A batch of submerged pieces, [`LANES`] at a time, as the hot loop gathered them
-    /// (`corners` and `area_vectors` from [`SubmergedLanes`], `entries` what each lane is, the
+    /// A batch of submerged pieces, [`LANES`] at a time, as the hot loop gathered and summed
+    /// them (`lanes`: their corners and area vectors; `entries`: what each lane is, the
     /// first `count` valid; the other lanes are zero and add nothing).
     ///
     /// The per-piece terms are written lane by lane so that the compiler vectorises them:
@@ -573,13 +573,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     /// slamming history: a triangle submerged whole is its own single piece; the pieces of a
     /// cut triangle are summed until its last one ([`Self::end_cut_triangle`]).
     #[inline(always)]
-    pub(crate) fn submerged_batch(
-        &mut self,
-        corners: &[[T; LANES]; 9],
-        area_vectors: &[[T; LANES]; 4],
-        entries: &[LaneEntry; LANES],
-        count: usize,
-    ) {
+    pub(crate) fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
+        let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
         let zero = T::zero();
         let one = T::one();
         let third = T::lit(1.0 / 3.0);

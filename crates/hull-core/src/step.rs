@@ -207,14 +207,9 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
 trait PassVisitor<T: Real> {
     /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
     const VISITS_DRY: bool;
-    /// A batch of submerged pieces (see [`HydrodynamicPass::submerged_batch`]).
-    fn submerged_batch(
-        &mut self,
-        corners: &[[T; LANES]; 9],
-        area_vectors: &[[T; LANES]; 4],
-        entries: &[LaneEntry; LANES],
-        count: usize,
-    );
+    /// A batch of `count` submerged pieces, just summed (see
+    /// [`HydrodynamicPass::submerged_batch`]).
+    fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize);
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
 }
@@ -222,7 +217,7 @@ trait PassVisitor<T: Real> {
 impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
     #[inline(always)]
-    fn submerged_batch(&mut self, _: &[[T; LANES]; 9], _: &[[T; LANES]; 4], _: &[LaneEntry; LANES], _: usize) {}
+    fn submerged_batch(&mut self, _: &SubmergedLanes<T>, _: &[LaneEntry; LANES], _: usize) {}
     #[inline(always)]
     fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
 }
@@ -231,14 +226,8 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
     const VISITS_DRY: bool = true;
     #[inline(always)]
-    fn submerged_batch(
-        &mut self,
-        corners: &[[T; LANES]; 9],
-        area_vectors: &[[T; LANES]; 4],
-        entries: &[LaneEntry; LANES],
-        count: usize,
-    ) {
-        HydrodynamicPass::submerged_batch(self, corners, area_vectors, entries, count);
+    fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
+        HydrodynamicPass::submerged_batch(self, lanes, entries, count);
     }
     #[inline(always)]
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
@@ -374,7 +363,7 @@ impl<T: Real, V: PassVisitor<T>> Batch<'_, '_, T, V> {
 fn flush<T: Real, V: PassVisitor<T>>(lanes: &mut SubmergedLanes<T>, entries: &[LaneEntry; LANES], visitor: &mut V) {
     let count = lanes.len;
     lanes.sum_batch();
-    visitor.submerged_batch(lanes.corners(), &lanes.area_vectors, entries, count);
+    visitor.submerged_batch(lanes, entries, count);
 }
 
 /// Sums one waterline segment and stores it.
