@@ -286,13 +286,8 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
         }
         let p = [points[i], points[j], points[k]];
         let vertices = [i, j, k];
-        let mut batch = Batch {
-            lanes: &mut lanes,
-            entries: &mut entries,
-            submerged: &mut *submerged,
-            visitor: &mut *visitor,
-            _output: core::marker::PhantomData,
-        };
+        let mut batch =
+            Batch { lanes: &mut lanes, entries: &mut entries, submerged: &mut *submerged, visitor: &mut *visitor };
         if below == 0b111 {
             let depths = [-h[0], -h[1], -h[2]];
             batch.push(
@@ -330,15 +325,14 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
 
 /// Where a submerged piece goes: the output buffer and the lanes, which are summed and
 /// handed to the visitor when full.
-struct Batch<'a, 'b, T: Real, V> {
+struct Batch<'a, T: Real, V> {
     lanes: &'a mut SubmergedLanes<T>,
     entries: &'a mut [LaneEntry; LANES],
     submerged: &'a mut [SubmergedTriangle<T>],
     visitor: &'a mut V,
-    _output: core::marker::PhantomData<&'b ()>,
 }
 
-impl<T: Real, V: PassVisitor<T>> Batch<'_, '_, T, V> {
+impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
     #[inline(always)]
     fn push(
         &mut self,
