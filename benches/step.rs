@@ -1,7 +1,7 @@
 //! The hot loop, in ns per hull triangle (criterion `Throughput::Elements`).
 //!
-//! Hulls are icospheres of 80 to 20 480 triangles, heeled and half submerged so that many
-//! triangles are cut. `step/*` is the whole `compute_hydrostatics`; `stage/*` its parts.
+//! Hulls are icospheres of 80 to 20 480 triangles (and 82k, 1.3M for scaling), and a
+//! 12-triangle cube, heeled and half submerged so that many triangles are cut. `step/*` is the whole `compute_hydrostatics`; `stage/*` its parts.
 //! Run `cargo bench --bench step`; CI runs it once as a smoke test (`-- --test`).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -91,6 +91,46 @@ fn step(c: &mut Criterion) {
     bench_step::<f32, _>(c, "step/heightfield/f32", &grid);
 }
 
+/// The smallest hull: a unit cube (12 triangles), heeled and half submerged, flat water,
+/// hydrostatics alone and every force: what a step costs when the per-call work dominates.
+fn cube(c: &mut Criterion) {
+    let hull = shapes::cuboid(Vector3::new(0.5f32, 0.5, 0.5), 1).unwrap();
+    let view = hull.as_hull();
+    let mut scratch = Scratch::new(&view);
+    let (pose, water, fluid) = (heeled::<f32>(), FlatWater::new(0.0f32), Fluid::<f32>::sea_water());
+    let (motion, params) = moving();
+    let mut group = c.benchmark_group("step/cube/f32");
+    group.throughput(Throughput::Elements(view.triangles().len() as u64));
+    group.bench_function("hydrostatics", |b| {
+        b.iter(|| black_box(scratch.compute_hydrostatics(&view, black_box(&pose), &water, 0.0, &fluid).unwrap()))
+    });
+    group.bench_function("all_forces", |b| {
+        b.iter(|| {
+            black_box(
+                scratch
+                    .compute_forces(&view, black_box(&pose), &motion, &water, 0.0, 1.0 / 60.0, &fluid, &params)
+                    .unwrap(),
+            )
+        })
+    });
+    group.finish();
+}
+
+/// The body's motion and the parameters of the every-force benches: every term on, moving
+/// ahead and sinking.
+fn moving() -> (BodyMotion<f32>, HydrodynamicParams<f32>) {
+    let params = HydrodynamicParams {
+        damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
+        ..HydrodynamicParams::default()
+    };
+    let motion = BodyMotion {
+        linear_velocity: Vector3::new(5.0, -0.5, 0.3),
+        angular_velocity: Vector3::new(0.1, 0.2, 0.0),
+        mass: 1000.0,
+    };
+    (motion, params)
+}
+
 /// Larger hulls (82k and 1.3M triangles), flat water, for the scaling exponent.
 fn large(c: &mut Criterion) {
     bench_step_sizes::<f32, _>(c, "step/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10);
@@ -107,15 +147,7 @@ fn all_forces(c: &mut Criterion) {
 fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W) {
     let mut group = c.benchmark_group(name);
     let fluid = Fluid::<f32>::sea_water();
-    let params = HydrodynamicParams {
-        damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
-        ..HydrodynamicParams::default()
-    };
-    let motion = BodyMotion {
-        linear_velocity: Vector3::new(5.0, -0.5, 0.3),
-        angular_velocity: Vector3::new(0.1, 0.2, 0.0),
-        mass: 1000.0,
-    };
+    let (motion, params) = moving();
     for subdivisions in [1, 3, 5] {
         let hull = sphere::<f32>(subdivisions);
         let view = hull.as_hull();
@@ -164,5 +196,5 @@ fn stages(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, large, all_forces, stages);
+criterion_group!(benches, step, cube, large, all_forces, stages);
 criterion_main!(benches);
