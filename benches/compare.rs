@@ -13,22 +13,14 @@
 //! Run `cargo bench --bench compare`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use hull_core::nalgebra::{Isometry3, Point3, Vector3};
 use hull_core::water::{FlatWater, WaterSurface};
-use hull_core::{BodyPose, Fluid, OwnedHull, Scratch, shapes};
+use hull_core::{Fluid, OwnedHull, Scratch};
+use hull_validation::workload::{heeled_pose, icosphere};
 use parry3d::query::SplitResult;
 use parry3d::shape::{Shape, TriMesh, TriMeshFlags};
 use rapier3d::math::{Pose, Vector};
 use std::hint::black_box;
-
-fn pose() -> Isometry3<f32> {
-    Isometry3::from_parts(Translation3::new(3.0, 0.1, -2.0), UnitQuaternion::from_euler_angles(0.5, 0.3, 0.2))
-}
-
-fn sphere(subdivisions: u32) -> OwnedHull<f32> {
-    let s = shapes::icosphere(1.0f64, subdivisions).unwrap();
-    OwnedHull::new(s.vertices().iter().map(|p| p.cast::<f32>()).collect(), s.triangles().to_vec()).unwrap()
-}
 
 /// Buoyancy by parry: split at y = 0 and take the submerged piece's volume and centre.
 fn parry_buoyancy(mesh: &TriMesh, pose: &Pose, rho_g: f32) -> (Vector, Vector) {
@@ -110,12 +102,12 @@ fn compare(c: &mut Criterion) {
     let water = FlatWater::new(0.0f32);
     let mut group = c.benchmark_group("compare/flat");
     for subdivisions in [3, 5] {
-        let hull = sphere(subdivisions);
+        let hull = icosphere::<f32>(subdivisions);
         let view = hull.as_hull();
         let n = view.triangles().len();
-        let iso = pose();
+        let body = heeled_pose::<f32>();
+        let iso = body.position;
         let mut scratch = Scratch::new(&view);
-        let body = BodyPose::new(iso, Point3::origin());
         let ours = scratch.compute_hydrostatics(&view, &body, &water, 0.0, &fluid).unwrap();
         let vertices: Vec<Vector> = hull.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
         let mesh = TriMesh::with_flags(vertices, hull.triangles().to_vec(), TriMeshFlags::ORIENTED).unwrap();

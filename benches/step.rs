@@ -6,31 +6,14 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hull_core::clip::cut_hull;
-use hull_core::hydrodynamics::Damping;
 use hull_core::hydrostatics::sum_pressure;
 use hull_core::nalgebra::Vector3;
-use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use hull_core::step::prepare_vertices;
 use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent};
 use hull_core::water::{GerstnerWaves, HeightField, SeaState};
-use hull_core::{BodyMotion, HydrodynamicParams};
-use hull_core::{BodyPose, Fluid, OwnedHull, Real, Scratch, shapes};
+use hull_core::{Fluid, Real, Scratch, shapes};
+use hull_validation::workload::{every_force, heeled_pose, icosphere};
 use std::hint::black_box;
-
-fn heeled<T: Real>() -> BodyPose<T> {
-    BodyPose::new(
-        Isometry3::from_parts(
-            Translation3::new(T::lit(3.0), T::lit(0.1), T::lit(-2.0)),
-            UnitQuaternion::from_euler_angles(T::lit(0.5), T::lit(0.3), T::lit(0.2)),
-        ),
-        Point3::origin(),
-    )
-}
-
-fn sphere<T: Real>(subdivisions: u32) -> OwnedHull<T> {
-    let hull = shapes::icosphere(1.0f64, subdivisions).unwrap();
-    OwnedHull::new(hull.vertices().iter().map(|p| p.map(T::lit)).collect(), hull.triangles().to_vec()).unwrap()
-}
 
 fn bench_step<T: Real, W: WaterSurface<T>>(c: &mut Criterion, name: &str, water: &W) {
     bench_step_sizes(c, name, water, &[1, 3, 5], 100);
@@ -48,10 +31,10 @@ fn bench_step_sizes<T: Real, W: WaterSurface<T>>(
     group.sample_size(samples);
     let fluid = Fluid::<T>::sea_water();
     for &subdivisions in sizes {
-        let hull = sphere::<T>(subdivisions);
+        let hull = icosphere::<T>(subdivisions);
         let view = hull.as_hull();
         let mut scratch = Scratch::new(&view);
-        let pose = heeled::<T>();
+        let pose = heeled_pose::<T>();
         group.throughput(Throughput::Elements(view.triangles().len() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(view.triangles().len()), &view, |b, view| {
             b.iter(|| {
@@ -97,8 +80,8 @@ fn cube(c: &mut Criterion) {
     let hull = shapes::cuboid(Vector3::new(0.5f32, 0.5, 0.5), 1).unwrap();
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let (pose, water, fluid) = (heeled::<f32>(), FlatWater::new(0.0f32), Fluid::<f32>::sea_water());
-    let (motion, params) = moving();
+    let (pose, water, fluid) = (heeled_pose::<f32>(), FlatWater::new(0.0f32), Fluid::<f32>::sea_water());
+    let (motion, params) = every_force::<f32>();
     let mut group = c.benchmark_group("step/cube/f32");
     group.throughput(Throughput::Elements(view.triangles().len() as u64));
     group.bench_function("hydrostatics", |b| {
@@ -114,21 +97,6 @@ fn cube(c: &mut Criterion) {
         })
     });
     group.finish();
-}
-
-/// The body's motion and the parameters of the every-force benches: every term on, moving
-/// ahead and sinking.
-fn moving() -> (BodyMotion<f32>, HydrodynamicParams<f32>) {
-    let params = HydrodynamicParams {
-        damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
-        ..HydrodynamicParams::default()
-    };
-    let motion = BodyMotion {
-        linear_velocity: Vector3::new(5.0, -0.5, 0.3),
-        angular_velocity: Vector3::new(0.1, 0.2, 0.0),
-        mass: 1000.0,
-    };
-    (motion, params)
 }
 
 /// Larger hulls (82k and 1.3M triangles), flat water, for the scaling exponent.
@@ -147,12 +115,12 @@ fn all_forces(c: &mut Criterion) {
 fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W) {
     let mut group = c.benchmark_group(name);
     let fluid = Fluid::<f32>::sea_water();
-    let (motion, params) = moving();
+    let (motion, params) = every_force::<f32>();
     for subdivisions in [1, 3, 5] {
-        let hull = sphere::<f32>(subdivisions);
+        let hull = icosphere::<f32>(subdivisions);
         let view = hull.as_hull();
         let mut scratch = Scratch::new(&view);
-        let pose = heeled::<f32>();
+        let pose = heeled_pose::<f32>();
         group.throughput(Throughput::Elements(view.triangles().len() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(view.triangles().len()), &view, |b, view| {
             b.iter(|| {
@@ -168,11 +136,11 @@ fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W)
 }
 
 fn stages(c: &mut Criterion) {
-    let hull = sphere::<f32>(5);
+    let hull = icosphere::<f32>(5);
     let view = hull.as_hull();
     let n = view.triangles().len() as u64;
     let mut scratch = Scratch::new(&view);
-    let pose = heeled::<f32>();
+    let pose = heeled_pose::<f32>();
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
     let mut group = c.benchmark_group("stage/f32");

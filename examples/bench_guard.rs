@@ -1,16 +1,16 @@
 //! The workload of the instruction-count guard (`scripts/bench-guard`): the hot loop alone,
 //! so that callgrind's count per triangle is stable on noisy machines.
 //!
+//! The hull, pose and motion are `hull_validation::workload`'s, as in `benches/step.rs`.
 //! Runs `compute_hydrostatics` (with `all`, `compute_forces` with every term on; with
 //! `heightfield`, the hydrostatics in a 65 × 65 height-field grid) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call. `scripts/bench-guard` counts only the instructions inside the
 //! `guarded_*` functions (`--toggle-collect`) and divides by calls × triangles.
 
-use hull_core::hydrodynamics::Damping;
-use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{FlatWater, HeightField};
-use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, OwnedHull, Scratch, WaterForces, shapes};
+use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
+use hull_validation::workload::{every_force, heeled_pose, icosphere};
 use std::hint::black_box;
 
 /// Calls per run (plus one warm-up); `scripts/bench-guard` divides by `ITERATIONS + 1`.
@@ -59,30 +59,17 @@ fn main() {
     // The icosphere's subdivision level (20 · 4^s triangles): 5 for the guard; smaller ones
     // show the per-call costs when profiling by hand.
     let subdivisions = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(5);
-    let sphere = shapes::icosphere(1.0f64, subdivisions).unwrap();
-    let hull = OwnedHull::new(sphere.vertices().iter().map(|p| p.cast::<f32>()).collect(), sphere.triangles().to_vec())
-        .unwrap();
+    let hull = icosphere::<f32>(subdivisions);
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let pose = BodyPose::new(
-        Isometry3::from_parts(Translation3::new(3.0, 0.1, -2.0), UnitQuaternion::from_euler_angles(0.5, 0.3, 0.2)),
-        Point3::origin(),
-    );
+    let pose = heeled_pose::<f32>();
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
     // A 65 × 65 grid at 0.1 m around the body, with a gentle swell (η = 0.05 sin x cos z).
     let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
     grid.set_origin([3.0 - 3.2, -2.0 - 3.2]).unwrap();
     grid.fill(|x, z| 0.05 * x.sin() * z.cos()).unwrap();
-    let params = HydrodynamicParams {
-        damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
-        ..HydrodynamicParams::default()
-    };
-    let motion = BodyMotion {
-        linear_velocity: Vector3::new(5.0, -0.5, 0.3),
-        angular_velocity: Vector3::new(0.1, 0.2, 0.0),
-        mass: 1000.0,
-    };
+    let (motion, params) = every_force::<f32>();
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),

@@ -9,8 +9,12 @@
 //!   tetrahedron decomposition from an apex on the water plane. It shares no code with the
 //!   solver's cutting or pressure integration.
 //! - [`Rng`]: a tiny seeded generator for reproducible random poses.
+//! - [`workload`]: the hot loop's benchmark workload, shared by the benches and the
+//!   instruction-count guard.
 
 use hull_core::nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+
+pub mod workload;
 
 /// Submerged volume (m³) and its centroid (world, m) of the closed mesh `vertices_ws` /
 /// `triangles` below the plane `y = level`.

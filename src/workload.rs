@@ -1,0 +1,45 @@
+//! The hot loop's benchmark workload, shared by the criterion benches (`benches/step.rs`,
+//! `benches/compare.rs`) and the instruction-count guard (`examples/bench_guard.rs`), so that
+//! the guard counts what the benches time.
+//!
+//! An icosphere of radius 1 m, its centre 0.1 m above still water and heeled by
+//! (0.5, 0.3, 0.2) rad, so that about half of it is under water and many triangles are cut;
+//! for the hydrodynamic terms, every term on and the body moving ahead and sinking.
+
+use hull_core::hydrodynamics::Damping;
+use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, OwnedHull, Real, shapes};
+
+/// The heeled, half-submerged pose: at (3, 0.1, −2) m, Euler angles (0.5, 0.3, 0.2) rad,
+/// centre of mass at the body origin.
+pub fn heeled_pose<T: Real>() -> BodyPose<T> {
+    BodyPose::new(
+        Isometry3::from_parts(
+            Translation3::new(T::lit(3.0), T::lit(0.1), T::lit(-2.0)),
+            UnitQuaternion::from_euler_angles(T::lit(0.5), T::lit(0.3), T::lit(0.2)),
+        ),
+        Point3::origin(),
+    )
+}
+
+/// The unit icosphere with `20 · 4^subdivisions` triangles, built in f64 and rounded to `T`.
+pub fn icosphere<T: Real>(subdivisions: u32) -> OwnedHull<T> {
+    let hull = shapes::icosphere(1.0f64, subdivisions).expect("an icosphere is a valid hull");
+    OwnedHull::new(hull.vertices().iter().map(|p| p.map(T::lit)).collect(), hull.triangles().to_vec())
+        .expect("an icosphere rounded to f32 is still a valid hull")
+}
+
+/// The motion (5 m/s ahead, sinking at 0.5 m/s, turning; 1000 kg) and the parameters (every
+/// term on, damping with a 5 s decay) of the every-force benchmarks.
+pub fn every_force<T: Real>() -> (BodyMotion<T>, HydrodynamicParams<T>) {
+    let motion = BodyMotion {
+        linear_velocity: Vector3::new(T::lit(5.0), T::lit(-0.5), T::lit(0.3)),
+        angular_velocity: Vector3::new(T::lit(0.1), T::lit(0.2), T::zero()),
+        mass: T::lit(1000.0),
+    };
+    let params = HydrodynamicParams {
+        damping: Some(Damping::from_decay_time(T::lit(1000.0), T::lit(500.0), T::lit(5.0))),
+        ..HydrodynamicParams::default()
+    };
+    (motion, params)
+}
