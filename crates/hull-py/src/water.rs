@@ -47,50 +47,37 @@ pub struct AnyWater<T: nalgebra::Scalar> {
     current: Vector3<T>,
 }
 
+impl<T: Real> AnyWater<T> {
+    /// The surface itself, whatever its kind (its own velocity field: zero for flat water and
+    /// the grid, the orbital velocity for waves).
+    fn inner(&self) -> &dyn WaterSurface<T> {
+        match &self.surface {
+            Surface::Flat(w) => w,
+            Surface::Airy(w) => w,
+            Surface::Gerstner(w) => w,
+            Surface::Grid(w) => w,
+        }
+    }
+}
+
 impl<T: Real> WaterSurface<T> for AnyWater<T> {
     fn elevation(&self, x: T, z: T, time: T) -> Result<T, WaterError> {
-        match &self.surface {
-            Surface::Flat(w) => w.elevation(x, z, time),
-            Surface::Airy(w) => w.elevation(x, z, time),
-            Surface::Gerstner(w) => w.elevation(x, z, time),
-            Surface::Grid(w) => w.elevation(x, z, time),
-        }
+        self.inner().elevation(x, z, time)
     }
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
-        match &self.surface {
-            Surface::Flat(w) => w.elevations(points, time, out),
-            Surface::Airy(w) => w.elevations(points, time, out),
-            Surface::Gerstner(w) => w.elevations(points, time, out),
-            Surface::Grid(w) => w.elevations(points, time, out),
-        }
+        self.inner().elevations(points, time, out)
     }
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
-        let orbital = match &self.surface {
-            Surface::Flat(_) | Surface::Grid(_) => Vector3::zeros(),
-            Surface::Airy(w) => w.velocity(point, time),
-            Surface::Gerstner(w) => w.velocity(point, time),
-        };
-        orbital + self.current
+        self.inner().velocity(point, time) + self.current
     }
     fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
-        let orbital = match &self.surface {
-            Surface::Flat(_) | Surface::Grid(_) => Vector3::zeros(),
-            Surface::Airy(w) => w.velocity_at(point, height, time),
-            Surface::Gerstner(w) => w.velocity_at(point, height, time),
-        };
-        orbital + self.current
+        self.inner().velocity_at(point, height, time) + self.current
     }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
-        match &self.surface {
-            Surface::Flat(_) | Surface::Grid(_) => Some(self.current),
-            Surface::Airy(_) | Surface::Gerstner(_) => None,
-        }
+        self.inner().uniform_velocity().map(|u| u + self.current)
     }
     fn uniform_elevation(&self) -> Option<T> {
-        match &self.surface {
-            Surface::Flat(flat) => flat.uniform_elevation(),
-            Surface::Grid(_) | Surface::Airy(_) | Surface::Gerstner(_) => None,
-        }
+        self.inner().uniform_elevation()
     }
 }
 
