@@ -52,7 +52,7 @@ use nalgebra::Vector3;
 
 use crate::Real;
 use crate::error::StepError;
-use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes};
+use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -336,20 +336,61 @@ impl<T: Real> BodyMotion<T> {
     }
 }
 
-/// `x^f` with the common exponents as special cases, so that the hot loop calls `powf` only
-/// for unusual falloff powers.
+/// `x^f` ([`FalloffKind`]).
 #[inline(always)]
 fn falloff_pow<T: Real>(x: T, f: T) -> T {
-    if f == T::lit(0.5) {
-        x.sqrt()
-    } else if f == T::one() {
-        x
-    } else if f == T::lit(2.0) {
-        x * x
-    } else if f == T::zero() {
-        T::one()
-    } else {
-        x.powf(f)
+    FalloffKind::of(f).pow(x)
+}
+
+/// How `x^f` is computed for a falloff or ramp exponent `f`, chosen once per body: the
+/// common exponents as special cases, so that the hot loop calls `powf` only for unusual
+/// ones.
+#[derive(Clone, Copy, Debug)]
+enum FalloffKind<T> {
+    One,
+    Identity,
+    Sqrt,
+    Square,
+    Power(T),
+}
+
+impl<T: Real> FalloffKind<T> {
+    fn of(f: T) -> Self {
+        if f == T::zero() {
+            Self::One
+        } else if f == T::one() {
+            Self::Identity
+        } else if f == T::lit(0.5) {
+            Self::Sqrt
+        } else if f == T::lit(2.0) {
+            Self::Square
+        } else {
+            Self::Power(f)
+        }
+    }
+
+    /// `x^f`.
+    #[inline(always)]
+    fn pow(self, x: T) -> T {
+        match self {
+            Self::One => T::one(),
+            Self::Identity => x,
+            Self::Sqrt => x.sqrt(),
+            Self::Square => x * x,
+            Self::Power(f) => x.powf(f),
+        }
+    }
+
+    /// `x^f` for every lane, one loop per kind (so each vectorises).
+    #[inline(always)]
+    fn apply(self, x: &mut [T; LANES]) {
+        match self {
+            Self::One => *x = [T::one(); LANES],
+            Self::Identity => {}
+            Self::Sqrt => x.iter_mut().for_each(|v| *v = v.sqrt()),
+            Self::Square => x.iter_mut().for_each(|v| *v *= *v),
+            Self::Power(f) => x.iter_mut().for_each(|v| *v = v.powf(f)),
+        }
     }
 }
 
@@ -427,44 +468,6 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
 /// τ_x, τ_y, τ_z`.
 type Box3Lanes<T> = [[[T; LANES]; 6]; 3];
 
-/// How a face-pressure term raises `|cos θ|` to its falloff, chosen once per body.
-#[derive(Clone, Copy, Debug)]
-enum FalloffKind<T> {
-    One,
-    Identity,
-    Sqrt,
-    Square,
-    Power(T),
-}
-
-impl<T: Real> FalloffKind<T> {
-    fn of(f: T) -> Self {
-        if f == T::zero() {
-            Self::One
-        } else if f == T::one() {
-            Self::Identity
-        } else if f == T::lit(0.5) {
-            Self::Sqrt
-        } else if f == T::lit(2.0) {
-            Self::Square
-        } else {
-            Self::Power(f)
-        }
-    }
-
-    /// `x^f` for every lane, one loop per kind (so each vectorises).
-    #[inline(always)]
-    fn apply(self, x: &mut [T; LANES]) {
-        match self {
-            Self::One => *x = [T::one(); LANES],
-            Self::Identity => {}
-            Self::Sqrt => x.iter_mut().for_each(|v| *v = v.sqrt()),
-            Self::Square => x.iter_mut().for_each(|v| *v *= *v),
-            Self::Power(f) => x.iter_mut().for_each(|v| *v = v.powf(f)),
-        }
-    }
-}
-
 /// The water's velocity at `point` (relative to G) on the hull triangle with vertex indices
 /// `vertices`: the barycentric interpolation of the corners' velocities (their mean for a
 /// triangle submerged whole, whose centroid is the point, and for a degenerate triangle).
@@ -508,7 +511,7 @@ fn add_wrench_lane<T: Real>(sums: &mut [[T; LANES]; 6], l: usize, at: [T; 3], f:
 }
 
 fn reduce_lanes<T: Real>(lanes: &[[T; LANES]; 6]) -> Wrench<T> {
-    let sum = |l: &[T; LANES]| l.iter().fold(T::zero(), |acc, &v| acc + v);
+    let sum = sum_lanes::<T>;
     Wrench {
         force: Vector3::new(sum(&lanes[0]), sum(&lanes[1]), sum(&lanes[2])),
         torque: Vector3::new(sum(&lanes[3]), sum(&lanes[4]), sum(&lanes[5])),
@@ -911,6 +914,10 @@ mod tests {
             for x in [0.0, 0.1, 0.5, 1.0] {
                 let expected: f64 = if f == 0.0 { 1.0 } else { f64::powf(x, f) };
                 assert!((falloff_pow(x, f) - expected).abs() < 1e-15, "{x}^{f}");
+                // The lane form gives the scalar form's bits.
+                let mut lanes = [x; LANES];
+                FalloffKind::of(f).apply(&mut lanes);
+                assert!(lanes.iter().all(|&v| v == falloff_pow(x, f)), "{x}^{f} in lanes");
             }
         }
     }

@@ -157,6 +157,12 @@ impl<T: Real> PressureSums<T> {
 /// register per operation, eight `f64` four or two.
 pub(crate) const LANES: usize = 8;
 
+/// The sum of the lanes, in lane order.
+#[inline(always)]
+pub(crate) fn sum_lanes<T: Real>(lanes: &[T; LANES]) -> T {
+    lanes.iter().fold(T::zero(), |acc, &v| acc + v)
+}
+
 /// What a lane of [`SubmergedLanes`] holds besides its geometry.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneEntry {
@@ -283,7 +289,7 @@ impl<T: Real> SubmergedLanes<T> {
 
     /// The lane sums reduced, in lane order: `(S_F, S_τ, Σ |c|)`.
     pub(crate) fn totals(&self) -> (Vector3<T>, Vector3<T>, T) {
-        let sum = |lanes: &[T; LANES]| lanes.iter().fold(T::zero(), |acc, &v| acc + v);
+        let sum = sum_lanes::<T>;
         let [fx, fy, fz] = &self.force;
         let [tx, ty, tz] = &self.torque;
         (Vector3::new(sum(fx), sum(fy), sum(fz)), Vector3::new(sum(tx), sum(ty), sum(tz)), sum(&self.doubled_area))
