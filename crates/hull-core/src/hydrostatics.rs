@@ -144,15 +144,6 @@ impl<T: Real> PressureSums<T> {
     }
 }
 
-impl<T: Real> PressureSums<T> {
-    /// Adds sums taken elsewhere (the lane sums of [`SubmergedLanes`]).
-    #[inline(always)]
-    pub(crate) fn merge(&mut self, force: Vector3<T>, torque: Vector3<T>) {
-        self.force += force;
-        self.torque += torque;
-    }
-}
-
 /// How many pieces [`SubmergedLanes`] sums at once: eight `f32` fill two SSE or one AVX
 /// register per operation, eight `f64` four or two.
 pub(crate) const LANES: usize = 8;
@@ -287,12 +278,17 @@ impl<T: Real> SubmergedLanes<T> {
         &self.corners
     }
 
-    /// The lane sums reduced, in lane order: `(S_F, S_τ, Σ |c|)`.
-    pub(crate) fn totals(&self) -> (Vector3<T>, Vector3<T>, T) {
+    /// The lane sums reduced, in lane order: the pressure sums and `Σ |c|` (twice the
+    /// wetted area, m²).
+    pub(crate) fn totals(&self) -> (PressureSums<T>, T) {
         let sum = sum_lanes::<T>;
         let [fx, fy, fz] = &self.force;
         let [tx, ty, tz] = &self.torque;
-        (Vector3::new(sum(fx), sum(fy), sum(fz)), Vector3::new(sum(tx), sum(ty), sum(tz)), sum(&self.doubled_area))
+        let pressure = PressureSums {
+            force: Vector3::new(sum(fx), sum(fy), sum(fz)),
+            torque: Vector3::new(sum(tx), sum(ty), sum(tz)),
+        };
+        (pressure, sum(&self.doubled_area))
     }
 }
 

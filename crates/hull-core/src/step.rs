@@ -317,9 +317,7 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
     if lanes.len > 0 {
         flush(&mut lanes, &entries, visitor);
     }
-    let (force, torque, doubled_area) = lanes.totals();
-    totals.pressure.merge(force, torque);
-    totals.doubled_area += doubled_area;
+    (totals.pressure, totals.doubled_area) = lanes.totals();
     totals
 }
 
