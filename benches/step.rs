@@ -1,7 +1,8 @@
 //! The hot loop, in ns per hull triangle (criterion `Throughput::Elements`).
 //!
 //! Hulls are icospheres of 80 to 20 480 triangles (and 82k, 1.3M for scaling), and a
-//! 12-triangle cube, heeled and half submerged so that many triangles are cut. `step/*` is the whole `compute_hydrostatics`; `stage/*` its parts.
+//! 12-triangle cube, heeled and half submerged so that many triangles are cut. `step/*` is the whole `compute_hydrostatics`; `forces_only/*` is
+//! `compute_hydrostatics_forces_only` (no pieces written); `stage/*` the parts of the first.
 //! Run `cargo bench --bench step`; CI runs it once as a smoke test (`-- --test`).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -15,8 +16,17 @@ use hull_core::{Fluid, Real, Scratch, shapes};
 use hull_validation::workload::{every_force, heeled_pose, icosphere};
 use std::hint::black_box;
 
+/// Which hydrostatic step a bench times.
+#[derive(Clone, Copy)]
+enum Step {
+    /// `compute_hydrostatics`: the pieces written out.
+    WithPieces,
+    /// `compute_hydrostatics_forces_only`: the wrench alone, from the body-frame blocks.
+    ForcesOnly,
+}
+
 fn bench_step<T: Real, W: WaterSurface<T>>(c: &mut Criterion, name: &str, water: &W) {
-    bench_step_sizes(c, name, water, &[1, 3, 5], 100);
+    bench_step_sizes(c, name, water, &[1, 3, 5], 100, Step::WithPieces);
 }
 
 /// The hydrostatic step on icospheres of the given subdivisions (20 · 4^s triangles).
@@ -26,6 +36,7 @@ fn bench_step_sizes<T: Real, W: WaterSurface<T>>(
     water: &W,
     sizes: &[u32],
     samples: usize,
+    step: Step,
 ) {
     let mut group = c.benchmark_group(name);
     group.sample_size(samples);
@@ -38,7 +49,13 @@ fn bench_step_sizes<T: Real, W: WaterSurface<T>>(
         group.throughput(Throughput::Elements(view.triangles().len() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(view.triangles().len()), &view, |b, view| {
             b.iter(|| {
-                black_box(scratch.compute_hydrostatics(view, black_box(&pose), water, T::zero(), &fluid).unwrap())
+                let pose = black_box(&pose);
+                black_box(match step {
+                    Step::WithPieces => scratch.compute_hydrostatics(view, pose, water, T::zero(), &fluid).unwrap(),
+                    Step::ForcesOnly => {
+                        scratch.compute_hydrostatics_forces_only(view, pose, water, T::zero(), &fluid).unwrap()
+                    }
+                })
             })
         });
     }
@@ -87,6 +104,11 @@ fn cube(c: &mut Criterion) {
     group.bench_function("hydrostatics", |b| {
         b.iter(|| black_box(scratch.compute_hydrostatics(&view, black_box(&pose), &water, 0.0, &fluid).unwrap()))
     });
+    group.bench_function("forces_only", |b| {
+        b.iter(|| {
+            black_box(scratch.compute_hydrostatics_forces_only(&view, black_box(&pose), &water, 0.0, &fluid).unwrap())
+        })
+    });
     group.bench_function("all_forces", |b| {
         b.iter(|| {
             black_box(
@@ -101,7 +123,19 @@ fn cube(c: &mut Criterion) {
 
 /// Larger hulls (82k and 1.3M triangles), flat water, for the scaling exponent.
 fn large(c: &mut Criterion) {
-    bench_step_sizes::<f32, _>(c, "step/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10);
+    bench_step_sizes::<f32, _>(c, "step/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::WithPieces);
+}
+
+/// The forces-only step (no pieces written), in the waters of the step above.
+fn forces_only(c: &mut Criterion) {
+    let sizes = [1, 3, 5];
+    bench_step_sizes::<f32, _>(c, "forces_only/flat/f32", &FlatWater::new(0.0f32), &sizes, 100, Step::ForcesOnly);
+    bench_step_sizes::<f64, _>(c, "forces_only/flat/f64", &FlatWater::new(0.0f64), &sizes, 100, Step::ForcesOnly);
+    bench_step_sizes::<f32, _>(c, "forces_only/airy8/f32", &airy(8), &sizes, 100, Step::ForcesOnly);
+    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
+    grid.follow(3.0, -2.0, &airy(8), 0.0).unwrap();
+    bench_step_sizes::<f32, _>(c, "forces_only/heightfield/f32", &grid, &sizes, 100, Step::ForcesOnly);
+    bench_step_sizes::<f32, _>(c, "forces_only/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::ForcesOnly);
 }
 
 /// Every hydrodynamic term on (damping, viscous, pressure drag, suction, slamming, air),
@@ -164,5 +198,5 @@ fn stages(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, cube, large, all_forces, stages);
+criterion_group!(benches, step, cube, large, forces_only, all_forces, stages);
 criterion_main!(benches);

@@ -185,6 +185,9 @@ pub enum BufferKind {
     PreviousFlux,
     /// The water's velocity at the vertices (one per hull vertex, when it is needed).
     WaterVelocities,
+    /// The hull's triangle blocks for the forces-only step
+    /// ([`body_lanes::block_count`](crate::body_lanes::block_count) of them).
+    TriangleBlocks,
 }
 
 impl fmt::Display for BufferKind {
@@ -197,6 +200,7 @@ impl fmt::Display for BufferKind {
             Self::Waterline => "waterline segments",
             Self::PreviousFlux => "previous flux",
             Self::WaterVelocities => "water velocities",
+            Self::TriangleBlocks => "triangle blocks",
         })
     }
 }
@@ -246,6 +250,10 @@ pub enum StepError {
     /// The result overflowed to a non-finite value (coordinates or densities so large that
     /// the pressure integral does not fit the scalar type).
     NonFiniteResult,
+    /// The forces-only step needs the hull's triangle blocks, and this hull was built
+    /// without them ([`Hull::with_lanes`](crate::Hull::with_lanes), or use
+    /// [`OwnedHull`](crate::OwnedHull), which has them).
+    NoTriangleBlocks,
 }
 
 impl fmt::Display for StepError {
@@ -274,6 +282,10 @@ impl fmt::Display for StepError {
                 "invalid hydrodynamic parameter `{name}`: it must be finite and non-negative (positive where it divides)"
             ),
             Self::NonFiniteResult => write!(f, "water force overflowed to a non-finite value"),
+            Self::NoTriangleBlocks => write!(
+                f,
+                "the forces-only step needs the hull's triangle blocks: build it with Hull::with_lanes or as an OwnedHull"
+            ),
         }
     }
 }

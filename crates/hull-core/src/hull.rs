@@ -14,7 +14,8 @@
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::Real;
-use crate::error::MeshError;
+use crate::body_lanes::{self, TriangleBlock};
+use crate::error::{MeshError, StepError};
 
 /// The hull's own geometry, computed once when it is built.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +61,9 @@ pub struct Hull<'a, T: nalgebra::Scalar> {
     vertices: &'a [Point3<T>],
     triangles: &'a [[u32; 3]],
     properties: HullProperties<T>,
+    /// The triangles in body-frame blocks for the forces-only step, built from these
+    /// vertices and triangles (so they cannot disagree).
+    lanes: Option<&'a [TriangleBlock<T>]>,
 }
 
 /// Twice the area vector of a triangle: `(b − a) × (c − a)` = `2 A n`.
@@ -106,7 +110,21 @@ impl<'a, T: Real> Hull<'a, T> {
             let largest = vertices.iter().flat_map(|p| p.coords.iter()).fold(0.0f64, |m, c| m.max(c.to_f64().abs()));
             return Err(MeshError::PropertiesOverflow { largest_coordinate: largest });
         }
-        Ok(Self { vertices, triangles, properties })
+        Ok(Self { vertices, triangles, properties, lanes: None })
+    }
+
+    /// The hull with its triangle blocks, which the forces-only step
+    /// ([`compute_hydrostatics_forces_only`](crate::step::compute_hydrostatics_forces_only))
+    /// reads: `storage` (at least [`Hull::block_count`] long) is filled from the mesh here
+    /// and borrowed from then on, so it always describes this mesh. About 64 bytes per
+    /// triangle in `f32`, 116 in `f64`; allocates nothing.
+    ///
+    /// Errors: [`StepError::BufferTooSmall`] naming [`BufferKind::TriangleBlocks`](crate::BufferKind::TriangleBlocks).
+    pub fn with_lanes(self, storage: &'a mut [TriangleBlock<T>]) -> Result<Self, StepError> {
+        body_lanes::check_storage(storage, self.triangles.len())?;
+        let blocks = &mut storage[..self.block_count()];
+        body_lanes::fill_blocks(self.vertices, self.triangles, &self.properties.centroid, blocks);
+        Ok(Self { lanes: Some(blocks), ..self })
     }
 }
 
@@ -128,6 +146,19 @@ impl<'a, T: Real> Hull<'a, T> {
     #[inline]
     pub fn properties(&self) -> &HullProperties<T> {
         &self.properties
+    }
+
+    /// Triangle blocks the hull needs for the forces-only step: `⌈triangles / 8⌉`.
+    #[inline]
+    pub fn block_count(&self) -> usize {
+        body_lanes::block_count(self.triangles.len())
+    }
+
+    /// The triangle blocks, if the hull was built with them ([`Hull::with_lanes`],
+    /// [`OwnedHull`]).
+    #[inline]
+    pub fn lanes(&self) -> Option<&'a [TriangleBlock<T>]> {
+        self.lanes
     }
 
     /// Indices of the zero-area triangles (see the module docs).
@@ -335,14 +366,27 @@ pub struct OwnedHull<T: nalgebra::Scalar> {
     vertices: alloc::vec::Vec<Point3<T>>,
     triangles: alloc::vec::Vec<[u32; 3]>,
     properties: HullProperties<T>,
+    /// The triangle blocks of [`Hull::with_lanes`], built with the hull.
+    lanes: alloc::vec::Vec<TriangleBlock<T>>,
 }
 
 #[cfg(feature = "alloc")]
 impl<T: Real> OwnedHull<T> {
-    /// Takes ownership of the mesh and validates it as [`Hull::new`] does.
+    /// Takes ownership of the mesh and validates it as [`Hull::new`] does; builds its
+    /// triangle blocks ([`Hull::with_lanes`]) too.
     pub fn new(vertices: alloc::vec::Vec<Point3<T>>, triangles: alloc::vec::Vec<[u32; 3]>) -> Result<Self, MeshError> {
         let properties = *Hull::new(&vertices, &triangles)?.properties();
-        Ok(Self { vertices, triangles, properties })
+        Ok(Self::with_properties(vertices, triangles, properties))
+    }
+
+    fn with_properties(
+        vertices: alloc::vec::Vec<Point3<T>>,
+        triangles: alloc::vec::Vec<[u32; 3]>,
+        properties: HullProperties<T>,
+    ) -> Self {
+        let mut lanes = alloc::vec![TriangleBlock::empty(); body_lanes::block_count(triangles.len())];
+        body_lanes::fill_blocks(&vertices, &triangles, &properties.centroid, &mut lanes);
+        Self { vertices, triangles, properties, lanes }
     }
 
     /// Builds from flat arrays: `positions` as `[x, y, z]` triples, `indices` as triangles.
@@ -353,7 +397,12 @@ impl<T: Real> OwnedHull<T> {
     /// The borrowed view the solver takes.
     #[inline]
     pub fn as_hull(&self) -> Hull<'_, T> {
-        Hull { vertices: &self.vertices, triangles: &self.triangles, properties: self.properties }
+        Hull {
+            vertices: &self.vertices,
+            triangles: &self.triangles,
+            properties: self.properties,
+            lanes: Some(&self.lanes),
+        }
     }
 
     /// The hull with every vertex moved by `offset` (body frame, m): for placing several
@@ -361,7 +410,7 @@ impl<T: Real> OwnedHull<T> {
     pub fn translated(&self, offset: Vector3<T>) -> Self {
         let vertices: alloc::vec::Vec<_> = self.vertices.iter().map(|p| p + offset).collect();
         let properties = compute_properties(&vertices, &self.triangles);
-        Self { vertices, triangles: self.triangles.clone(), properties }
+        Self::with_properties(vertices, self.triangles.clone(), properties)
     }
 
     /// Joins several hulls into one mesh (for a multi-hull body such as a catamaran).

@@ -136,6 +136,18 @@ impl<T: Real> PressureSums<T> {
         self.torque.z += mx * c.y - my * c.x;
     }
 
+    /// Sums from their parts `S_F`, `S_τ`.
+    #[inline]
+    pub(crate) fn from_parts(force: Vector3<T>, torque: Vector3<T>) -> Self {
+        Self { force, torque }
+    }
+
+    /// Both sums added (in the same frame and about the same point).
+    #[inline]
+    pub(crate) fn merged(&self, other: &Self) -> Self {
+        Self { force: self.force + other.force, torque: self.torque + other.torque }
+    }
+
     /// The force `F = −(ρ g / 6) S_F` (N) and the torque about the points' origin
     /// `τ = −(ρ g / 24) S_τ` (N·m), for `ρ g` in N/m³.
     #[inline]

@@ -54,6 +54,7 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod body_lanes;
 pub mod clip;
 mod error;
 pub mod hull;
@@ -75,7 +76,9 @@ pub use hydrostatics::{Displacement, Fluid};
 pub use real::Real;
 #[cfg(feature = "alloc")]
 pub use step::Scratch;
-pub use step::{BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_hydrostatics};
+pub use step::{
+    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_hydrostatics, compute_hydrostatics_forces_only,
+};
 pub use water::WaterSurface;
 
 /// Re-export of the `nalgebra` version this crate's math types come from.

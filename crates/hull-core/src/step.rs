@@ -20,6 +20,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::Real;
+use crate::body_lanes::{self, HeightSource};
 use crate::clip::{SubmergedTriangle, TriangleCut, WaterlineSegment, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
@@ -406,6 +407,88 @@ pub fn compute_hydrostatics<T: Real, W: WaterSurface<T> + ?Sized>(
     finish(hull, com_ws, &totals, breakdown)
 }
 
+/// The hydrostatic step without the submerged triangles: the same force, torque, wetted
+/// area and waterline length as [`compute_hydrostatics`] (to rounding), about twice as
+/// fast, with no pieces written ([`WaterForces::submerged_count`] and
+/// [`WaterForces::waterline_count`] are zero).
+///
+/// For bodies that need only the wrench (hydrostatics, plus damping from the wetted-area
+/// ratio): the triangles submerged whole are summed in the body frame from the hull's
+/// triangle blocks ([`Hull::with_lanes`]; an [`OwnedHull`](crate::OwnedHull) has them), and
+/// only the triangles the surface crosses are transformed and cut (see
+/// [`crate::body_lanes`]).
+///
+/// In still water ([`WaterSurface::uniform_elevation`]) the buffers are not touched, and
+/// may be empty. In other water the step queries the water once per vertex, as
+/// [`compute_hydrostatics`] does, into `buffers.points_ws` and `buffers.heights` (one per
+/// vertex; the other buffers are not used).
+///
+/// Errors: [`StepError::NoTriangleBlocks`] for a hull without blocks, and as
+/// [`compute_hydrostatics`].
+pub fn compute_hydrostatics_forces_only<T: Real, W: WaterSurface<T> + ?Sized>(
+    hull: &Hull<'_, T>,
+    pose: &BodyPose<T>,
+    water: &W,
+    time: T,
+    fluid: &Fluid<T>,
+    buffers: &mut StepBuffers<'_, T>,
+) -> Result<WaterForces<T>, StepError> {
+    fluid.validate()?;
+    let blocks = hull.lanes().ok_or(StepError::NoTriangleBlocks)?;
+    if !pose.is_valid() || !time.is_finite() {
+        return Err(StepError::NonFinitePose);
+    }
+    let rotation = pose.position.rotation.to_rotation_matrix().into_inner();
+    let com_ws = pose.center_of_mass_ws();
+    let origin = hull.properties().centroid;
+    // O − G, body frame: from the centre of mass to the blocks' origin.
+    let offset = origin - pose.center_of_mass;
+    // The world's up in the body frame: h(v) = (G_y − η) + k · (v − G).
+    let k = Vector3::new(rotation.m21, rotation.m22, rotation.m23);
+    let heights = if let Some(level) = water.uniform_elevation() {
+        if !level.is_finite() {
+            return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
+        }
+        let h0 = (com_ws.y - level) + k.dot(&offset);
+        // Every |h| ≤ |h₀| + Σ |k_i| max|v_i − O_i| over the bounding box: when that bound is
+        // finite, so is every height.
+        let (lo, hi) = (hull.properties().bounds_min - origin, hull.properties().bounds_max - origin);
+        let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
+        if !(h0.abs() + reach).is_finite() {
+            return Err(StepError::NonFiniteResult);
+        }
+        HeightSource::Linear { k, h0 }
+    } else {
+        let n = hull.vertices().len();
+        check_len(BufferKind::PointsWorld, buffers.points_ws.len(), n)?;
+        check_len(BufferKind::Heights, buffers.heights.len(), n)?;
+        let (points_ws, heights) = (&mut buffers.points_ws[..n], &mut buffers.heights[..n]);
+        for (v, ws) in hull.vertices().iter().zip(points_ws.iter_mut()) {
+            *ws = com_ws + rotation * (v - pose.center_of_mass);
+        }
+        water.elevations(points_ws, time, heights)?;
+        for (vertex, (h, v)) in heights.iter_mut().zip(hull.vertices()).enumerate() {
+            if !h.is_finite() {
+                return Err(StepError::NonFiniteWaterHeight { vertex });
+            }
+            *h = (com_ws.y - *h) + k.dot(&(v - pose.center_of_mass));
+        }
+        HeightSource::PerVertex(heights)
+    };
+    let sums = body_lanes::sum_blocks(hull, blocks, &rotation, &offset, heights);
+    let totals = PassTotals {
+        pressure: sums.pressure,
+        doubled_area: sums.doubled_area,
+        waterline_length: sums.waterline_length,
+        submerged_count: 0,
+        waterline_count: 0,
+    };
+    let (force, torque) = totals.pressure.wrench(fluid.specific_weight());
+    let mut breakdown = ForceBreakdown::zero();
+    breakdown.hydrostatic = Wrench { force, torque };
+    finish(hull, com_ws, &totals, breakdown)
+}
+
 /// The whole step with the hydrodynamic forces: hydrostatics plus every term switched on in
 /// `params` ([`crate::hydrodynamics`]), in one pass over the triangles.
 ///
@@ -645,6 +728,22 @@ impl<T: Real> Scratch<T> {
         let result = compute_hydrostatics(hull, pose, water, time, fluid, &mut self.buffers())?;
         self.counts = (result.submerged_count, result.waterline_count);
         Ok(result)
+    }
+
+    /// [`compute_hydrostatics_forces_only`] with these buffers: the wrench, wetted area and
+    /// waterline length without the pieces ([`Scratch::submerged`] and
+    /// [`Scratch::waterline`] are empty afterwards; in still water [`Scratch::heights`]
+    /// is not updated).
+    pub fn compute_hydrostatics_forces_only<W: WaterSurface<T> + ?Sized>(
+        &mut self,
+        hull: &Hull<'_, T>,
+        pose: &BodyPose<T>,
+        water: &W,
+        time: T,
+        fluid: &Fluid<T>,
+    ) -> Result<WaterForces<T>, StepError> {
+        self.counts = (0, 0);
+        compute_hydrostatics_forces_only(hull, pose, water, time, fluid, &mut self.buffers())
     }
 
     /// The last step's submerged triangles.

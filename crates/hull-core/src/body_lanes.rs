@@ -1,0 +1,250 @@
+//! The hydrostatic step without submerged triangles: the hull's triangles kept in the body
+//! frame in structure-of-arrays blocks, and the pressure summed there.
+//!
+//! [`compute_hydrostatics`](crate::compute_hydrostatics) writes every submerged piece out,
+//! in the world orientation, for drawing and for the hydrodynamic terms; for that it
+//! transforms every vertex and gathers every submerged triangle's corners. When only the
+//! force, the torque, the wetted area and the waterline length are wanted (a game body
+//! with hydrostatics and damping, a batch of poses), most of that work can go:
+//!
+//! - The depth below still water is linear in the body-frame position: with
+//!   `k = Rᵀ ŷ` (the world's up in the body frame), `h(v) = (G_y − η) + k · (v − G)`. Three
+//!   multiply-adds per corner give the heights; no vertex is transformed.
+//! - The pressure integrals of [`crate::hydrostatics`] hold in any orthonormal frame, so
+//!   the triangles submerged whole (most of the wet ones) are summed in the body frame,
+//!   from corners and doubled area vectors `c = (b − a) × (c − a)` stored once, as
+//!   [`TriangleBlock`]s of eight triangles, and the sums are rotated to the world once:
+//!   `S_F,w = R S_F`, `S_τ,w = R (S_τ + 4 (O − G) × S_F)` (moving the torque from the
+//!   blocks' origin `O` to the centre of mass; `4 S_F` because `F = −ρg S_F / 6` and
+//!   `τ = −ρg S_τ / 24`).
+//! - The few triangles the surface crosses are transformed and cut as in the full step
+//!   ([`cut_triangle`]), and their pieces summed in the world orientation.
+//!
+//! In other water the heights come from one query per vertex, as in the full step, and are
+//! gathered per triangle. The blocks' origin `O` is the hull's centroid
+//! ([`HullProperties::centroid`](crate::HullProperties::centroid)), so that a mesh modelled
+//! far from its own origin keeps its precision.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::Real;
+use crate::clip::{TriangleCut, check_len, cut_triangle};
+use crate::error::{BufferKind, StepError};
+use crate::hull::Hull;
+use crate::hydrostatics::{LANES, PressureSums, sum_lanes};
+
+/// Eight hull triangles in the body frame, relative to the hull's centroid `O`, one
+/// array per coordinate: the layout the forces-only step reads as vector code. Built once
+/// with the hull ([`Hull::with_lanes`], [`OwnedHull`](crate::OwnedHull)); the lanes past
+/// the last triangle are zero (no area, so they add nothing).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleBlock<T> {
+    /// Corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]` relative to `O`, m.
+    pub(crate) corners: [[T; LANES]; 9],
+    /// Doubled area vectors `c = (b − a) × (c − a)` (x, y, z), m², and their norms `|c|`.
+    pub(crate) area_vectors: [[T; LANES]; 4],
+    /// The corners' vertex indices (for heights from a water query).
+    pub(crate) vertices: [[u32; LANES]; 3],
+}
+
+impl<T: Real> TriangleBlock<T> {
+    /// A block of zero-area triangles at vertex 0.
+    pub fn empty() -> Self {
+        let zero = [T::zero(); LANES];
+        Self { corners: [zero; 9], area_vectors: [zero; 4], vertices: [[0; LANES]; 3] }
+    }
+}
+
+impl<T: Real> Default for TriangleBlock<T> {
+    fn default() -> Self {
+        Self::empty()
+    }
+}
+
+/// Blocks for `triangle_count` triangles: `⌈n / LANES⌉`.
+#[inline]
+pub fn block_count(triangle_count: usize) -> usize {
+    triangle_count.div_ceil(LANES)
+}
+
+/// Fills `blocks` (exactly [`block_count`] long) from the mesh, relative to `origin`.
+pub(crate) fn fill_blocks<T: Real>(
+    vertices: &[Point3<T>],
+    triangles: &[[u32; 3]],
+    origin: &Point3<T>,
+    blocks: &mut [TriangleBlock<T>],
+) {
+    blocks.fill(TriangleBlock::empty());
+    for (t, tri) in triangles.iter().enumerate() {
+        let (block, l) = (&mut blocks[t / LANES], t % LANES);
+        let p = tri.map(|k| vertices[k as usize] - origin);
+        for (corner, point) in p.iter().enumerate() {
+            for axis in 0..3 {
+                block.corners[3 * corner + axis][l] = point[axis];
+            }
+            block.vertices[corner][l] = tri[corner];
+        }
+        let c = (p[1] - p[0]).cross(&(p[2] - p[0]));
+        for axis in 0..3 {
+            block.area_vectors[axis][l] = c[axis];
+        }
+        block.area_vectors[3][l] = c.norm();
+    }
+}
+
+/// Where the forces-only pass takes the corner heights from.
+pub(crate) enum HeightSource<'a, T> {
+    /// Still water: `h = h₀ + k · v` from the block's corners (`v` relative to `O`).
+    Linear { k: Vector3<T>, h0: T },
+    /// One height per vertex, already computed (`h = y − η`, m).
+    PerVertex(&'a [T]),
+}
+
+/// What the forces-only pass sums.
+pub(crate) struct LaneTotals<T: Real> {
+    /// Pressure sums in the world orientation about the centre of mass.
+    pub(crate) pressure: PressureSums<T>,
+    /// `Σ |c|` over the submerged pieces, m² (twice the wetted area).
+    pub(crate) doubled_area: T,
+    /// `Σ |segment|`, m.
+    pub(crate) waterline_length: T,
+}
+
+/// The pass: for each block, the three corner heights, the pressure sums of the triangles
+/// submerged whole (in lanes, masked), and a cut of the others that touch the water.
+///
+/// `rotation` is the body's; `offset = O − G` (body frame), from the centre of mass to the
+/// blocks' origin.
+pub(crate) fn sum_blocks<T: Real>(
+    hull: &Hull<'_, T>,
+    blocks: &[TriangleBlock<T>],
+    rotation: &nalgebra::Matrix3<T>,
+    offset: &Vector3<T>,
+    heights: HeightSource<'_, T>,
+) -> LaneTotals<T> {
+    let zero = T::zero();
+    let triangle_count = hull.triangles().len();
+    // S_F (x, y, z), S_τ (x, y, z) and Σ |c| of the triangles submerged whole, per lane.
+    let mut whole_sums = [[zero; LANES]; 7];
+    let mut cut = PressureSums::default();
+    let mut cut_area = zero;
+    let mut waterline_length = zero;
+    for (b, block) in blocks.iter().enumerate() {
+        let mut h = [[zero; LANES]; 3];
+        match heights {
+            HeightSource::Linear { k, h0 } => linear_heights(&block.corners, &k, h0, &mut h),
+            HeightSource::PerVertex(per_vertex) => {
+                // In range: the hull validated its indices, and the lanes past the last
+                // triangle point at vertex 0.
+                for (corner, indices) in block.vertices.iter().enumerate() {
+                    for l in 0..LANES {
+                        h[corner][l] = per_vertex[indices[l] as usize];
+                    }
+                }
+            }
+        }
+        let crossed = sum_whole(&block.corners, &block.area_vectors, &h, &mut whole_sums);
+        if crossed.iter().fold(0, |a, &c| a | c) == 0 {
+            continue;
+        }
+        for l in (0..LANES).filter(|&l| crossed[l] != 0) {
+            let t = b * LANES + l;
+            if t >= triangle_count {
+                break;
+            }
+            let corner = |i: usize| {
+                let v = Vector3::new(block.corners[3 * i][l], block.corners[3 * i + 1][l], block.corners[3 * i + 2][l]);
+                rotation * (v + offset)
+            };
+            let p = [corner(0), corner(1), corner(2)];
+            let mut add = |piece: &crate::SubmergedTriangle<T>| {
+                let c = piece.doubled_area_vector();
+                cut.add(piece, &c);
+                cut_area += c.norm();
+            };
+            match cut_triangle(p, [h[0][l], h[1][l], h[2][l]], t as u32) {
+                TriangleCut::Dry => {}
+                TriangleCut::Submerged(piece) => add(&piece),
+                TriangleCut::OneBelow { piece, waterline } => {
+                    add(&piece);
+                    waterline_length += waterline.length();
+                }
+                TriangleCut::TwoBelow { pieces, waterline } => {
+                    add(&pieces[0]);
+                    add(&pieces[1]);
+                    waterline_length += waterline.length();
+                }
+            }
+        }
+    }
+    let sum = sum_lanes::<T>;
+    let [fx, fy, fz, tx, ty, tz, doubled_area] = &whole_sums;
+    let force_body = Vector3::new(sum(fx), sum(fy), sum(fz));
+    let torque_body = Vector3::new(sum(tx), sum(ty), sum(tz));
+    // About G instead of O: τ_G = τ_O + (O − G) × F, with F ∝ S_F / 6 and τ ∝ S_τ / 24.
+    let torque_about_com = torque_body + offset.cross(&force_body) * T::lit(4.0);
+    let whole = PressureSums::from_parts(rotation * force_body, rotation * torque_about_com);
+    LaneTotals { pressure: whole.merged(&cut), doubled_area: sum(doubled_area) + cut_area, waterline_length }
+}
+
+/// Corner heights `h = h₀ + k · v` of a block in still water.
+#[inline(always)]
+fn linear_heights<T: Real>(corners: &[[T; LANES]; 9], k: &Vector3<T>, h0: T, h: &mut [[T; LANES]; 3]) {
+    // Scalars, not a `Vector3`: with those the compiler vectorises across x, y, z, with a
+    // shuffle per operation, instead of across the lanes.
+    let (kx, ky, kz) = (k.x, k.y, k.z);
+    for (corner, heights) in h.iter_mut().enumerate() {
+        let [x, y, z] = [&corners[3 * corner], &corners[3 * corner + 1], &corners[3 * corner + 2]];
+        for l in 0..LANES {
+            heights[l] = h0 + kx * x[l] + ky * y[l] + kz * z[l];
+        }
+    }
+}
+
+/// Adds the pressure sums of the block's triangles submerged whole to `sums` (`S_F`, `S_τ`
+/// and `Σ |c|` by lane, the formulas of [`PressureSums::add`]); returns which lanes the
+/// surface crosses (non-zero), for the cut.
+///
+/// Not inlined: inside the pass (with the cut below it) the compiler keeps this loop scalar;
+/// alone it turns it into vector code (45 instead of 112 instructions per triangle, by
+/// `scripts/bench-guard`). The call costs little against eight triangles.
+#[inline(never)]
+fn sum_whole<T: Real>(
+    corners: &[[T; LANES]; 9],
+    area_vectors: &[[T; LANES]; 4],
+    h: &[[T; LANES]; 3],
+    sums: &mut [[T; LANES]; 7],
+) -> [u32; LANES] {
+    let (zero, one) = (T::zero(), T::one());
+    let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
+    let [px, py, pz, norm] = area_vectors;
+    let [fx, fy, fz, tx, ty, tz, area] = sums;
+    let mut crossed = [0u32; LANES];
+    for l in 0..LANES {
+        let (h1, h2, h3) = (h[0][l], h[1][l], h[2][l]);
+        let whole = (h1 < zero) & (h2 < zero) & (h3 < zero);
+        crossed[l] = ((h1 < zero) | (h2 < zero) | (h3 < zero)) as u32 & !(whole as u32);
+        // Masked rather than branched: a lane that is not submerged whole gets zero depths,
+        // hence adds zero.
+        let m = if whole { one } else { zero };
+        let (d1, d2, d3) = (-h1 * m, -h2 * m, -h3 * m);
+        let sum_d = d1 + d2 + d3;
+        let (w1, w2, w3) = (sum_d + d1, sum_d + d2, sum_d + d3);
+        let mx = ax[l] * w1 + bx[l] * w2 + cx[l] * w3;
+        let my = ay[l] * w1 + by[l] * w2 + cy[l] * w3;
+        let mz = az[l] * w1 + bz[l] * w2 + cz[l] * w3;
+        fx[l] += px[l] * sum_d;
+        fy[l] += py[l] * sum_d;
+        fz[l] += pz[l] * sum_d;
+        tx[l] += my * pz[l] - mz * py[l];
+        ty[l] += mz * px[l] - mx * pz[l];
+        tz[l] += mx * py[l] - my * px[l];
+        area[l] += norm[l] * m;
+    }
+    crossed
+}
+
+/// Checks that `storage` holds the blocks of a hull of `triangle_count` triangles.
+pub(crate) fn check_storage<T>(storage: &[TriangleBlock<T>], triangle_count: usize) -> Result<(), StepError> {
+    check_len(BufferKind::TriangleBlocks, storage.len(), block_count(triangle_count))
+}
