@@ -1,8 +1,8 @@
 //! The hot loop, in ns per hull triangle (criterion `Throughput::Elements`).
 //!
 //! Hulls are icospheres of 80 to 20 480 triangles (and 82k, 1.3M for scaling), and a
-//! 12-triangle cube, heeled and half submerged so that many triangles are cut. `step/*` is the whole `compute_hydrostatics`; `forces_only/*` is
-//! `compute_hydrostatics_forces_only` (no pieces written); `stage/*` the parts of the first.
+//! 12-triangle cube, heeled and half submerged so that many triangles are cut. `step/*` is the whole `compute_hydrostatics`; `no_pieces/*` is
+//! `compute_hydrostatics_without_pieces` (no pieces written); `stage/*` the parts of the first.
 //! Run `cargo bench --bench step`; CI runs it once as a smoke test (`-- --test`).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -21,8 +21,8 @@ use std::hint::black_box;
 enum Step {
     /// `compute_hydrostatics`: the pieces written out.
     WithPieces,
-    /// `compute_hydrostatics_forces_only`: the wrench alone, from the body-frame blocks.
-    ForcesOnly,
+    /// `compute_hydrostatics_without_pieces`: the wrench alone, from the body-frame blocks.
+    NoPieces,
 }
 
 fn bench_step<T: Real, W: WaterSurface<T>>(c: &mut Criterion, name: &str, water: &W) {
@@ -52,8 +52,8 @@ fn bench_step_sizes<T: Real, W: WaterSurface<T>>(
                 let pose = black_box(&pose);
                 black_box(match step {
                     Step::WithPieces => scratch.compute_hydrostatics(view, pose, water, T::zero(), &fluid).unwrap(),
-                    Step::ForcesOnly => {
-                        scratch.compute_hydrostatics_forces_only(view, pose, water, T::zero(), &fluid).unwrap()
+                    Step::NoPieces => {
+                        scratch.compute_hydrostatics_without_pieces(view, pose, water, T::zero(), &fluid).unwrap()
                     }
                 })
             })
@@ -104,9 +104,11 @@ fn cube(c: &mut Criterion) {
     group.bench_function("hydrostatics", |b| {
         b.iter(|| black_box(scratch.compute_hydrostatics(&view, black_box(&pose), &water, 0.0, &fluid).unwrap()))
     });
-    group.bench_function("forces_only", |b| {
+    group.bench_function("no_pieces", |b| {
         b.iter(|| {
-            black_box(scratch.compute_hydrostatics_forces_only(&view, black_box(&pose), &water, 0.0, &fluid).unwrap())
+            black_box(
+                scratch.compute_hydrostatics_without_pieces(&view, black_box(&pose), &water, 0.0, &fluid).unwrap(),
+            )
         })
     });
     group.bench_function("all_forces", |b| {
@@ -126,16 +128,16 @@ fn large(c: &mut Criterion) {
     bench_step_sizes::<f32, _>(c, "step/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::WithPieces);
 }
 
-/// The forces-only step (no pieces written), in the waters of the step above.
-fn forces_only(c: &mut Criterion) {
+/// The step without pieces (no pieces written), in the waters of the step above.
+fn no_pieces(c: &mut Criterion) {
     let sizes = [1, 3, 5];
-    bench_step_sizes::<f32, _>(c, "forces_only/flat/f32", &FlatWater::new(0.0f32), &sizes, 100, Step::ForcesOnly);
-    bench_step_sizes::<f64, _>(c, "forces_only/flat/f64", &FlatWater::new(0.0f64), &sizes, 100, Step::ForcesOnly);
-    bench_step_sizes::<f32, _>(c, "forces_only/airy8/f32", &airy(8), &sizes, 100, Step::ForcesOnly);
+    bench_step_sizes::<f32, _>(c, "no_pieces/flat/f32", &FlatWater::new(0.0f32), &sizes, 100, Step::NoPieces);
+    bench_step_sizes::<f64, _>(c, "no_pieces/flat/f64", &FlatWater::new(0.0f64), &sizes, 100, Step::NoPieces);
+    bench_step_sizes::<f32, _>(c, "no_pieces/airy8/f32", &airy(8), &sizes, 100, Step::NoPieces);
     let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
     grid.follow(3.0, -2.0, &airy(8), 0.0).unwrap();
-    bench_step_sizes::<f32, _>(c, "forces_only/heightfield/f32", &grid, &sizes, 100, Step::ForcesOnly);
-    bench_step_sizes::<f32, _>(c, "forces_only/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::ForcesOnly);
+    bench_step_sizes::<f32, _>(c, "no_pieces/heightfield/f32", &grid, &sizes, 100, Step::NoPieces);
+    bench_step_sizes::<f32, _>(c, "no_pieces/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::NoPieces);
 }
 
 /// Every hydrodynamic term on (damping, viscous, pressure drag, suction, slamming, air),
@@ -198,5 +200,5 @@ fn stages(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, cube, large, forces_only, all_forces, stages);
+criterion_group!(benches, step, cube, large, no_pieces, all_forces, stages);
 criterion_main!(benches);

@@ -3,8 +3,8 @@
 //!
 //! The hull, pose and motion are `hull_validation::workload`'s, as in `benches/step.rs`.
 //! Runs `compute_hydrostatics` (with `all`, `compute_forces` with every term on; with
-//! `heightfield`, the hydrostatics in a 65 × 65 height-field grid; with `forces_only` and
-//! `forces_only_heightfield`, `compute_hydrostatics_forces_only` in either water) on a heeled,
+//! `heightfield`, the hydrostatics in a 65 × 65 height-field grid; with `no_pieces` and
+//! `no_pieces_heightfield`, `compute_hydrostatics_without_pieces` in either water) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call. `scripts/bench-guard` counts only the instructions inside the
 //! `guarded_*` functions (`--toggle-collect`) and divides by calls × triangles.
@@ -41,28 +41,28 @@ fn guarded_height_field(
     s.compute_hydrostatics(h, p, w, 0.0, f).unwrap()
 }
 
-/// The measured call without the submerged triangles (`compute_hydrostatics_forces_only`).
+/// The measured call without the submerged triangles (`compute_hydrostatics_without_pieces`).
 #[inline(never)]
-fn guarded_forces_only(
+fn guarded_no_pieces(
     s: &mut Scratch<f32>,
     h: &Hull<'_, f32>,
     p: &BodyPose<f32>,
     w: &FlatWater<f32>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics_forces_only(h, p, w, 0.0, f).unwrap()
+    s.compute_hydrostatics_without_pieces(h, p, w, 0.0, f).unwrap()
 }
 
-/// The forces-only call in height-field water.
+/// The call without pieces in height-field water.
 #[inline(never)]
-fn guarded_forces_only_height_field(
+fn guarded_no_pieces_height_field(
     s: &mut Scratch<f32>,
     h: &Hull<'_, f32>,
     p: &BodyPose<f32>,
     w: &HeightField<f32, Vec<f32>>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics_forces_only(h, p, w, 0.0, f).unwrap()
+    s.compute_hydrostatics_without_pieces(h, p, w, 0.0, f).unwrap()
 }
 
 /// The measured call with every hydrodynamic term on.
@@ -99,9 +99,9 @@ fn main() {
         let out = match mode.as_str() {
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
-            "forces_only" => guarded_forces_only(&mut scratch, &view, black_box(&pose), &water, &fluid),
-            "forces_only_heightfield" => {
-                guarded_forces_only_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid)
+            "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),
+            "no_pieces_heightfield" => {
+                guarded_no_pieces_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid)
             }
             _ => guarded_hydrostatics(&mut scratch, &view, black_box(&pose), &water, &fluid),
         };

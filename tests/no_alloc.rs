@@ -75,7 +75,7 @@ fn run_steps<W: WaterSurface<f64>>(name: &str, water: &W) {
                 angular_velocity: Vector3::new(0.1, 0.3, 0.0),
                 mass: 3000.0,
             };
-            let fast = scratch.compute_hydrostatics_forces_only(&view, &pose, water, t, &fluid).unwrap();
+            let fast = scratch.compute_hydrostatics_without_pieces(&view, &pose, water, t, &fluid).unwrap();
             assert!(fast.force.iter().all(|f| f.is_finite()));
             let out = scratch.compute_forces(&view, &pose, &motion, water, t, 0.1, &fluid, &params).unwrap();
             assert!(out.force.iter().all(|f| f.is_finite()));

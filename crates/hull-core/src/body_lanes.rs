@@ -34,7 +34,7 @@ use crate::hull::Hull;
 use crate::hydrostatics::{LANES, PressureSums, sum_lanes};
 
 /// Eight hull triangles in the body frame, relative to the hull's centroid `O`, one
-/// array per coordinate: the layout the forces-only step reads as vector code. Built once
+/// array per coordinate: the layout the step without pieces reads as vector code. Built once
 /// with the hull ([`Hull::with_lanes`], [`OwnedHull`](crate::OwnedHull)); the lanes past
 /// the last triangle are zero (no area, so they add nothing).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,7 +92,7 @@ pub(crate) fn fill_blocks<T: Real>(
     }
 }
 
-/// Where the forces-only pass takes the corner heights from.
+/// Where the pass without pieces takes the corner heights from.
 pub(crate) enum HeightSource<'a, T> {
     /// Still water: `h = h₀ + k · v` from the block's corners (`v` relative to `O`).
     Linear { k: Vector3<T>, h0: T },
@@ -100,7 +100,7 @@ pub(crate) enum HeightSource<'a, T> {
     PerVertex(&'a [T]),
 }
 
-/// What the forces-only pass sums.
+/// What the pass without pieces sums.
 pub(crate) struct LaneTotals<T: Real> {
     /// Pressure sums in the world orientation about the centre of mass.
     pub(crate) pressure: PressureSums<T>,

@@ -185,7 +185,7 @@ pub enum BufferKind {
     PreviousFlux,
     /// The water's velocity at the vertices (one per hull vertex, when it is needed).
     WaterVelocities,
-    /// The hull's triangle blocks for the forces-only step
+    /// The hull's triangle blocks for the step without pieces
     /// ([`body_lanes::block_count`](crate::body_lanes::block_count) of them).
     TriangleBlocks,
 }
@@ -250,7 +250,7 @@ pub enum StepError {
     /// The result overflowed to a non-finite value (coordinates or densities so large that
     /// the pressure integral does not fit the scalar type).
     NonFiniteResult,
-    /// The forces-only step needs the hull's triangle blocks, and this hull was built
+    /// The step without pieces needs the hull's triangle blocks, and this hull was built
     /// without them ([`Hull::with_lanes`](crate::Hull::with_lanes), or use
     /// [`OwnedHull`](crate::OwnedHull), which has them).
     NoTriangleBlocks,
@@ -284,7 +284,7 @@ impl fmt::Display for StepError {
             Self::NonFiniteResult => write!(f, "water force overflowed to a non-finite value"),
             Self::NoTriangleBlocks => write!(
                 f,
-                "the forces-only step needs the hull's triangle blocks: build it with Hull::with_lanes or as an OwnedHull"
+                "the step without pieces needs the hull's triangle blocks: build it with Hull::with_lanes or as an OwnedHull"
             ),
         }
     }

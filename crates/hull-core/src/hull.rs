@@ -61,7 +61,7 @@ pub struct Hull<'a, T: nalgebra::Scalar> {
     vertices: &'a [Point3<T>],
     triangles: &'a [[u32; 3]],
     properties: HullProperties<T>,
-    /// The triangles in body-frame blocks for the forces-only step, built from these
+    /// The triangles in body-frame blocks for the step without pieces, built from these
     /// vertices and triangles (so they cannot disagree).
     lanes: Option<&'a [TriangleBlock<T>]>,
 }
@@ -113,8 +113,8 @@ impl<'a, T: Real> Hull<'a, T> {
         Ok(Self { vertices, triangles, properties, lanes: None })
     }
 
-    /// The hull with its triangle blocks, which the forces-only step
-    /// ([`compute_hydrostatics_forces_only`](crate::step::compute_hydrostatics_forces_only))
+    /// The hull with its triangle blocks, which the step without pieces
+    /// ([`compute_hydrostatics_without_pieces`](crate::step::compute_hydrostatics_without_pieces))
     /// reads: `storage` (at least [`Hull::block_count`] long) is filled from the mesh here
     /// and borrowed from then on, so it always describes this mesh. About 64 bytes per
     /// triangle in `f32`, 116 in `f64`; allocates nothing.
@@ -148,7 +148,7 @@ impl<'a, T: Real> Hull<'a, T> {
         &self.properties
     }
 
-    /// Triangle blocks the hull needs for the forces-only step: `⌈triangles / 8⌉`.
+    /// Triangle blocks the hull needs for the step without pieces: `⌈triangles / 8⌉`.
     #[inline]
     pub fn block_count(&self) -> usize {
         body_lanes::block_count(self.triangles.len())

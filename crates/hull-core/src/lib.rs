@@ -77,7 +77,8 @@ pub use real::Real;
 #[cfg(feature = "alloc")]
 pub use step::Scratch;
 pub use step::{
-    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_hydrostatics, compute_hydrostatics_forces_only,
+    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_hydrostatics,
+    compute_hydrostatics_without_pieces,
 };
 pub use water::WaterSurface;
 

@@ -425,7 +425,7 @@ pub fn compute_hydrostatics<T: Real, W: WaterSurface<T> + ?Sized>(
 ///
 /// Errors: [`StepError::NoTriangleBlocks`] for a hull without blocks, and as
 /// [`compute_hydrostatics`].
-pub fn compute_hydrostatics_forces_only<T: Real, W: WaterSurface<T> + ?Sized>(
+pub fn compute_hydrostatics_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
     hull: &Hull<'_, T>,
     pose: &BodyPose<T>,
     water: &W,
@@ -730,11 +730,11 @@ impl<T: Real> Scratch<T> {
         Ok(result)
     }
 
-    /// [`compute_hydrostatics_forces_only`] with these buffers: the wrench, wetted area and
+    /// [`compute_hydrostatics_without_pieces`] with these buffers: the wrench, wetted area and
     /// waterline length without the pieces ([`Scratch::submerged`] and
     /// [`Scratch::waterline`] are empty afterwards; in still water [`Scratch::heights`]
     /// is not updated).
-    pub fn compute_hydrostatics_forces_only<W: WaterSurface<T> + ?Sized>(
+    pub fn compute_hydrostatics_without_pieces<W: WaterSurface<T> + ?Sized>(
         &mut self,
         hull: &Hull<'_, T>,
         pose: &BodyPose<T>,
@@ -743,7 +743,7 @@ impl<T: Real> Scratch<T> {
         fluid: &Fluid<T>,
     ) -> Result<WaterForces<T>, StepError> {
         self.counts = (0, 0);
-        compute_hydrostatics_forces_only(hull, pose, water, time, fluid, &mut self.buffers())
+        compute_hydrostatics_without_pieces(hull, pose, water, time, fluid, &mut self.buffers())
     }
 
     /// The last step's submerged triangles.

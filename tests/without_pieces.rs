@@ -1,4 +1,4 @@
-//! The forces-only step (`compute_hydrostatics_forces_only`: triangle blocks in the body
+//! The step without pieces (`compute_hydrostatics_without_pieces`: triangle blocks in the body
 //! frame, no pieces written) against the full step, which the other tests hold to
 //! Archimedes, trimesh and the closed forms: the same force, torque, wetted area and
 //! waterline length, to rounding, on several hulls, at random poses, in every kind of water;
@@ -8,7 +8,7 @@ use hull_core::body_lanes::TriangleBlock;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent, WithCurrent};
 use hull_core::{
-    BodyPose, BufferKind, Fluid, Hull, OwnedHull, Scratch, StepBuffers, StepError, compute_hydrostatics_forces_only,
+    BodyPose, BufferKind, Fluid, Hull, OwnedHull, Scratch, StepBuffers, StepError, compute_hydrostatics_without_pieces,
     shapes,
 };
 use hull_validation::Rng;
@@ -54,7 +54,7 @@ fn compare<W: WaterSurface<f64>>(hull: &OwnedHull<f64>, water: &W, level: f64, s
         let pose = BodyPose::new(position, com);
         let t = rng.range(0.0, 10.0);
         let a = full.compute_hydrostatics(&view, &pose, water, t, &fluid).unwrap();
-        let b = fast.compute_hydrostatics_forces_only(&view, &pose, water, t, &fluid).unwrap();
+        let b = fast.compute_hydrostatics_without_pieces(&view, &pose, water, t, &fluid).unwrap();
         assert_eq!((b.submerged_count, b.waterline_count), (0, 0));
         assert!(fast.submerged().is_empty() && fast.waterline().is_empty());
         assert_eq!(a.center_of_mass, b.center_of_mass);
@@ -124,7 +124,7 @@ fn f32_agrees_to_its_rounding() {
         let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(3.0, y, -2.0), rotation), Point3::origin());
         let water = FlatWater::new(0.0f32);
         let a = full.compute_hydrostatics(&view, &pose, &water, 0.0, &fluid).unwrap();
-        let b = fast.compute_hydrostatics_forces_only(&view, &pose, &water, 0.0, &fluid).unwrap();
+        let b = fast.compute_hydrostatics_without_pieces(&view, &pose, &water, 0.0, &fluid).unwrap();
         // ρ g V of the whole sphere is the force's scale; f32 sums of 5 120 triangles.
         let scale = fluid.specific_weight() * 4.19;
         assert!((a.force - b.force).norm() / scale < 2e-5, "{} vs {}", a.force, b.force);
@@ -142,7 +142,7 @@ fn archimedes_for_a_box_at_its_draft() {
     let mut scratch = Scratch::new(&view);
     let fluid = Fluid::fresh_water();
     let pose = BodyPose::new(Isometry3::translation(7.0, 0.2, -3.0), Point3::origin());
-    let out = scratch.compute_hydrostatics_forces_only(&view, &pose, &FlatWater::new(0.0), 0.0, &fluid).unwrap();
+    let out = scratch.compute_hydrostatics_without_pieces(&view, &pose, &FlatWater::new(0.0), 0.0, &fluid).unwrap();
     let expected = fluid.specific_weight() * 4.0 * 2.0 * 0.3;
     assert!((out.force - Vector3::new(0.0, expected, 0.0)).norm() < 1e-9 * expected, "{}", out.force);
     assert!(out.torque.norm() < 1e-9 * expected, "{}", out.torque);
@@ -163,8 +163,8 @@ fn deterministic_and_same_on_caller_storage() {
         Point3::new(0.3, -0.1, 0.0),
     );
     let mut scratch = Scratch::new(&owned.as_hull());
-    let a = scratch.compute_hydrostatics_forces_only(&owned.as_hull(), &pose, &water, 1.5, &fluid).unwrap();
-    let b = scratch.compute_hydrostatics_forces_only(&owned.as_hull(), &pose, &water, 1.5, &fluid).unwrap();
+    let a = scratch.compute_hydrostatics_without_pieces(&owned.as_hull(), &pose, &water, 1.5, &fluid).unwrap();
+    let b = scratch.compute_hydrostatics_without_pieces(&owned.as_hull(), &pose, &water, 1.5, &fluid).unwrap();
     let n = owned.vertices().len();
     let (mut points, mut heights) = (vec![Point3::origin(); n], vec![0.0; n]);
     let mut buffers = StepBuffers {
@@ -176,7 +176,7 @@ fn deterministic_and_same_on_caller_storage() {
         waterline: &mut [],
         previous_flux: &mut [],
     };
-    let c = compute_hydrostatics_forces_only(&borrowed, &pose, &water, 1.5, &fluid, &mut buffers).unwrap();
+    let c = compute_hydrostatics_without_pieces(&borrowed, &pose, &water, 1.5, &fluid, &mut buffers).unwrap();
     assert_eq!(a, b);
     assert_eq!(a, c);
     // In still water the buffers are not needed at all.
@@ -189,7 +189,8 @@ fn deterministic_and_same_on_caller_storage() {
         waterline: &mut [],
         previous_flux: &mut [],
     };
-    let d = compute_hydrostatics_forces_only(&borrowed, &pose, &FlatWater::new(0.0), 0.0, &fluid, &mut empty).unwrap();
+    let d =
+        compute_hydrostatics_without_pieces(&borrowed, &pose, &FlatWater::new(0.0), 0.0, &fluid, &mut empty).unwrap();
     assert!(d.force.y > 0.0);
 }
 
@@ -212,7 +213,7 @@ fn bad_input_is_a_typed_error() {
     // A hull without blocks.
     let bare = Hull::new(owned.vertices(), owned.triangles()).unwrap();
     let water = FlatWater::new(0.0);
-    let e = compute_hydrostatics_forces_only(&bare, &pose, &water, 0.0, &fluid, &mut buffers).unwrap_err();
+    let e = compute_hydrostatics_without_pieces(&bare, &pose, &water, 0.0, &fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::NoTriangleBlocks);
     assert!(e.to_string().contains("with_lanes"), "{e}");
     // Too little block storage.
@@ -222,12 +223,13 @@ fn bad_input_is_a_typed_error() {
     // A non-finite pose, level and fluid; a water that cannot answer for a vertex.
     let hull = owned.as_hull();
     let bad_pose = BodyPose::new(Isometry3::translation(f64::NAN, 0.0, 0.0), Point3::origin());
-    let e = compute_hydrostatics_forces_only(&hull, &bad_pose, &water, 0.0, &fluid, &mut buffers).unwrap_err();
+    let e = compute_hydrostatics_without_pieces(&hull, &bad_pose, &water, 0.0, &fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::NonFinitePose);
-    let e = compute_hydrostatics_forces_only(&hull, &pose, &FlatWater::new(f64::INFINITY), 0.0, &fluid, &mut buffers);
+    let e =
+        compute_hydrostatics_without_pieces(&hull, &pose, &FlatWater::new(f64::INFINITY), 0.0, &fluid, &mut buffers);
     assert_eq!(e.unwrap_err(), StepError::NonFiniteWaterHeight { vertex: 0 });
     let bad_fluid = Fluid { density: -1.0, gravity: 9.81 };
-    let e = compute_hydrostatics_forces_only(&hull, &pose, &water, 0.0, &bad_fluid, &mut buffers).unwrap_err();
+    let e = compute_hydrostatics_without_pieces(&hull, &pose, &water, 0.0, &bad_fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::InvalidFluid { name: "density" });
     // Queried water needs the per-vertex buffers, and says which is short.
     let airy = AiryWaves::new(waves(), 0.0, None).unwrap();
@@ -242,16 +244,16 @@ fn bad_input_is_a_typed_error() {
         waterline: &mut [],
         previous_flux: &mut [],
     };
-    let e = compute_hydrostatics_forces_only(&hull, &pose, &airy, 0.0, &fluid, &mut buffers).unwrap_err();
+    let e = compute_hydrostatics_without_pieces(&hull, &pose, &airy, 0.0, &fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::BufferTooSmall { buffer: BufferKind::Heights, needed: n, got: n - 1 });
     // A grid the hull is outside of: the water's error, not a wrong force.
     let grid = HeightField::allocate(5, 5, [100.0, 100.0], 0.5, 0.0).unwrap();
     let mut scratch = Scratch::new(&hull);
-    let e = scratch.compute_hydrostatics_forces_only(&hull, &pose, &grid, 0.0, &fluid).unwrap_err();
+    let e = scratch.compute_hydrostatics_without_pieces(&hull, &pose, &grid, 0.0, &fluid).unwrap_err();
     assert!(matches!(e, StepError::Water(_)), "{e:?}");
     // A body so deep that the pressure overflows: an error from both steps, not a force.
     let abyss = BodyPose::new(Isometry3::translation(0.0, -1.5e308, 0.0), Point3::origin());
-    let e = scratch.compute_hydrostatics_forces_only(&hull, &abyss, &water, 0.0, &fluid);
+    let e = scratch.compute_hydrostatics_without_pieces(&hull, &abyss, &water, 0.0, &fluid);
     assert_eq!(e.unwrap_err(), StepError::NonFiniteResult);
     let e = scratch.compute_hydrostatics(&hull, &abyss, &water, 0.0, &fluid);
     assert_eq!(e.unwrap_err(), StepError::NonFiniteResult);
