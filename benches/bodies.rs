@@ -14,7 +14,7 @@ use hull_rapier::record::{RecordOptions, Recorder};
 use hull_rapier::{FloatingBodySet, HullSource};
 use rapier3d::prelude::*;
 
-fn scene(boats: usize) -> (PhysicsWorld, FloatingBodySet) {
+fn scene(boats: usize, keep_pieces: bool) -> (PhysicsWorld, FloatingBodySet) {
     let mut world = PhysicsWorld::default();
     let mut floating = FloatingBodySet::new();
     let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).unwrap();
@@ -25,7 +25,9 @@ fn scene(boats: usize) -> (PhysicsWorld, FloatingBodySet) {
         let (body, _) = world
             .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
         let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone())).unwrap();
-        floating.get_mut(h).unwrap().params = Some(HydrodynamicParams {
+        let boat = floating.get_mut(h).unwrap();
+        boat.keep_pieces = keep_pieces;
+        boat.params = Some(HydrodynamicParams {
             damping: Some(Damping::from_decay_time(mass, mass, 2.0)),
             ..HydrodynamicParams::default()
         });
@@ -35,18 +37,21 @@ fn scene(boats: usize) -> (PhysicsWorld, FloatingBodySet) {
 
 fn bodies(c: &mut Criterion) {
     let sea = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).with_seed(5).airy::<f32>(8).unwrap();
-    fleets(c, "bodies", &sea, true);
+    fleets(c, "bodies", &sea, true, true);
     // Still water: the target case (every force on, no wave queries).
-    fleets(c, "bodies_still_water", &FlatWater::new(0.0f32), false);
+    fleets(c, "bodies_still_water", &FlatWater::new(0.0f32), false, true);
+    // The same without the pieces (`FloatingBody::keep_pieces` off), in both waters.
+    fleets(c, "bodies_still_water_no_pieces", &FlatWater::new(0.0f32), false, false);
+    fleets(c, "bodies_no_pieces", &sea, false, false);
 }
 
 /// 1 to 1000 boats in `water`: the water forces, and with `and_step` also the forces plus
 /// `PhysicsWorld::step`.
-fn fleets<W: WaterSurface<f32> + Sync>(c: &mut Criterion, name: &str, water: &W, and_step: bool) {
+fn fleets<W: WaterSurface<f32> + Sync>(c: &mut Criterion, name: &str, water: &W, and_step: bool, keep_pieces: bool) {
     let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for boats in [1, 10, 100, 1000] {
-        let (mut world, mut floating) = scene(boats);
+        let (mut world, mut floating) = scene(boats, keep_pieces);
         group.throughput(Throughput::Elements(boats as u64));
         group.bench_with_input(BenchmarkId::new("water_forces", boats), &boats, |b, _| {
             b.iter(|| floating.update_world(&mut world, water))
@@ -103,7 +108,7 @@ fn recording(c: &mut Criterion) {
     let with_water = RecordOptions::default();
     let without_water = RecordOptions { water_patch: None, ..RecordOptions::default() };
     for (name, options) in [("off", None), ("on", Some(with_water)), ("on_without_water", Some(without_water))] {
-        let (mut world, mut floating) = scene(boats);
+        let (mut world, mut floating) = scene(boats, true);
         let mut recorder = options.map(|o| Recorder::new(Discard::default(), o).unwrap());
         let mut time = 0.0f64;
         group.bench_function(name, |b| {

@@ -144,11 +144,13 @@ fn no_pieces(c: &mut Criterion) {
 /// moving ahead and sinking, in flat water and in 8 Airy components (where the water's
 /// velocity is queried at every vertex).
 fn all_forces(c: &mut Criterion) {
-    all_forces_in(c, "step/all_forces/f32", &FlatWater::new(0.0f32));
-    all_forces_in(c, "step/all_forces_airy8/f32", &airy(8));
+    all_forces_in(c, "step/all_forces/f32", &FlatWater::new(0.0f32), Step::WithPieces);
+    all_forces_in(c, "step/all_forces_airy8/f32", &airy(8), Step::WithPieces);
+    all_forces_in(c, "no_pieces/all_forces/f32", &FlatWater::new(0.0f32), Step::NoPieces);
+    all_forces_in(c, "no_pieces/all_forces_airy8/f32", &airy(8), Step::NoPieces);
 }
 
-fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W) {
+fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W, step: Step) {
     let mut group = c.benchmark_group(name);
     let fluid = Fluid::<f32>::sea_water();
     let (motion, params) = every_force::<f32>();
@@ -160,11 +162,15 @@ fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W)
         group.throughput(Throughput::Elements(view.triangles().len() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(view.triangles().len()), &view, |b, view| {
             b.iter(|| {
-                black_box(
-                    scratch
-                        .compute_forces(view, black_box(&pose), &motion, water, 0.0, 1.0 / 60.0, &fluid, &params)
+                let pose = black_box(&pose);
+                black_box(match step {
+                    Step::WithPieces => {
+                        scratch.compute_forces(view, pose, &motion, water, 0.0, 1.0 / 60.0, &fluid, &params).unwrap()
+                    }
+                    Step::NoPieces => scratch
+                        .compute_forces_without_pieces(view, pose, &motion, water, 0.0, 1.0 / 60.0, &fluid, &params)
                         .unwrap(),
-                )
+                })
             })
         });
     }

@@ -4,7 +4,8 @@
 //! The hull, pose and motion are `hull_validation::workload`'s, as in `benches/step.rs`.
 //! Runs `compute_hydrostatics` (with `all`, `compute_forces` with every term on; with
 //! `heightfield`, the hydrostatics in a 65 × 65 height-field grid; with `no_pieces` and
-//! `no_pieces_heightfield`, `compute_hydrostatics_without_pieces` in either water) on a heeled,
+//! `no_pieces_heightfield`, `compute_hydrostatics_without_pieces` in either water; with
+//! `all_no_pieces`, `compute_forces_without_pieces` with every term on) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call. `scripts/bench-guard` counts only the instructions inside the
 //! `guarded_*` functions (`--toggle-collect`) and divides by calls × triangles.
@@ -65,6 +66,20 @@ fn guarded_no_pieces_height_field(
     s.compute_hydrostatics_without_pieces(h, p, w, 0.0, f).unwrap()
 }
 
+/// The measured call with every hydrodynamic term on, without pieces.
+#[inline(never)]
+fn guarded_all_no_pieces(
+    s: &mut Scratch<f32>,
+    h: &Hull<'_, f32>,
+    p: &BodyPose<f32>,
+    m: &BodyMotion<f32>,
+    w: &FlatWater<f32>,
+    f: &Fluid<f32>,
+    params: &HydrodynamicParams<f32>,
+) -> WaterForces<f32> {
+    s.compute_forces_without_pieces(h, p, m, w, 0.0, 1.0 / 60.0, f, params).unwrap()
+}
+
 /// The measured call with every hydrodynamic term on.
 #[inline(never)]
 fn guarded_forces(
@@ -97,6 +112,9 @@ fn main() {
     let (motion, params) = every_force::<f32>();
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
+            "all_no_pieces" => {
+                guarded_all_no_pieces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params)
+            }
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),

@@ -258,3 +258,80 @@ fn bad_input_is_a_typed_error() {
     let e = scratch.compute_hydrostatics(&hull, &abyss, &water, 0.0, &fluid);
     assert_eq!(e.unwrap_err(), StepError::NonFiniteResult);
 }
+
+/// Every hydrodynamic term on (damping, viscous, pressure drag, suction, slamming, air with
+/// a wind), moving and turning, several steps so that slamming has a history: both steps
+/// give every kind of force to rounding, and leave the same slamming history.
+fn compare_every_force<W: WaterSurface<f64>>(label: &str, water: &W) {
+    use hull_core::hydrodynamics::{AirResistance, Damping};
+    use hull_core::{BodyMotion, HydrodynamicParams};
+    for (seed, (name, hull)) in hulls().iter().enumerate() {
+        let view = hull.as_hull();
+        let props = *view.properties();
+        let size = (props.bounds_max - props.bounds_min).norm();
+        let fluid = Fluid::sea_water();
+        let scale = fluid.specific_weight() * props.volume.abs().max(size * size * size * 1e-3);
+        let params = HydrodynamicParams {
+            damping: Some(Damping::from_decay_time(1000.0, 500.0, 5.0)),
+            air: Some(AirResistance { density: 1.225, coefficient: 0.8, wind: Vector3::new(-8.0, 0.0, 3.0) }),
+            ..HydrodynamicParams::default()
+        };
+        let (mut full, mut fast) = (Scratch::new(&view), Scratch::new(&view));
+        let mut rng = Rng(100 + seed as u64);
+        let mut crossing = 0;
+        for step in 0..40 {
+            let mut position = rng.pose(Vector3::new(5.0, 0.0, 5.0));
+            let centroid_y = (position.rotation * props.centroid.coords).y;
+            position.translation.vector.y = rng.range(-0.2, 0.2) * size - centroid_y;
+            let pose = BodyPose::new(position, props.centroid);
+            let motion = BodyMotion {
+                linear_velocity: Vector3::new(rng.range(-5.0, 5.0), rng.range(-2.0, 2.0), rng.range(-5.0, 5.0)),
+                angular_velocity: Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)),
+                mass: 1000.0,
+            };
+            let t = step as f64 * 0.05;
+            let a = full.compute_forces(&view, &pose, &motion, water, t, 0.05, &fluid, &params).unwrap();
+            let b = fast.compute_forces_without_pieces(&view, &pose, &motion, water, t, 0.05, &fluid, &params).unwrap();
+            crossing += usize::from(a.waterline_count > 0);
+            assert_eq!((b.submerged_count, b.waterline_count), (0, 0));
+            for ((kind, wa), (_, wb)) in a.breakdown.kinds().iter().zip(b.breakdown.kinds()) {
+                let df = (wa.force - wb.force).norm() / scale;
+                let dt = (wa.torque - wb.torque).norm() / (scale * size);
+                assert!(df < 1e-12 && dt < 1e-12, "{label}, {name}, step {step}, {kind}: {df:e} {dt:e}");
+            }
+            assert!((a.wetted_area - b.wetted_area).abs() < 1e-12 * props.area);
+            assert!((a.waterline_length - b.waterline_length).abs() < 1e-12 * size);
+        }
+        assert!(crossing > 20, "{label}, {name}: {crossing} of 40 steps cross the surface");
+        // The terms did act (a test of nothing would pass too).
+        let last = full
+            .compute_forces(
+                &view,
+                &BodyPose::new(Isometry3::translation(0.0, -props.centroid.y, 0.0), props.centroid),
+                &BodyMotion {
+                    linear_velocity: Vector3::new(3.0, -1.0, 0.0),
+                    angular_velocity: Vector3::zeros(),
+                    mass: 1000.0,
+                },
+                water,
+                2.0,
+                0.05,
+                &fluid,
+                &params,
+            )
+            .unwrap();
+        assert!(last.breakdown.viscous.force.norm() > 0.0 && last.breakdown.air.force.norm() > 0.0, "{name}");
+    }
+}
+
+#[test]
+fn every_force_agrees_with_the_full_step() {
+    compare_every_force("flat", &FlatWater::new(0.0));
+    compare_every_force("current", &WithCurrent::new(FlatWater::new(0.0), Vector3::new(1.5, 0.0, -0.5)));
+    // Waves: the water's velocity per vertex, interpolated over each piece.
+    compare_every_force("airy", &AiryWaves::new(waves(), 0.0, None).unwrap());
+    compare_every_force(
+        "gerstner in a current",
+        &WithCurrent::new(GerstnerWaves::new(waves(), 0.0, 0.7).unwrap(), Vector3::new(0.5, 0.0, 0.0)),
+    );
+}

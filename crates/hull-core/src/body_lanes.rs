@@ -28,10 +28,11 @@
 use nalgebra::{Point3, Vector3};
 
 use crate::Real;
-use crate::clip::{TriangleCut, check_len, cut_triangle};
+use crate::clip::{SubmergedTriangle, TriangleCut, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
-use crate::hydrostatics::{LANES, PressureSums, sum_lanes};
+use crate::hydrostatics::{LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, sum_lanes};
+use crate::step::PassVisitor;
 
 /// Eight hull triangles in the body frame, relative to the hull's centroid `O`, one
 /// array per coordinate: the layout the step without pieces reads as vector code. Built once
@@ -100,9 +101,9 @@ pub(crate) enum HeightSource<'a, T> {
     PerVertex(&'a [T]),
 }
 
-/// What the pass without pieces sums.
+/// What the pass without pieces sums, in the body frame about the centre of mass.
 pub(crate) struct LaneTotals<T: Real> {
-    /// Pressure sums in the world orientation about the centre of mass.
+    /// Pressure sums `S_F`, `S_τ` (body frame, about G).
     pub(crate) pressure: PressureSums<T>,
     /// `Σ |c|` over the submerged pieces, m² (twice the wetted area).
     pub(crate) doubled_area: T,
@@ -111,23 +112,28 @@ pub(crate) struct LaneTotals<T: Real> {
 }
 
 /// The pass: for each block, the three corner heights, the pressure sums of the triangles
-/// submerged whole (in lanes, masked), and a cut of the others that touch the water.
+/// submerged whole (in lanes, masked), a cut of the others that touch the water, and, for a
+/// visitor that takes them (the hydrodynamic terms), the whole triangles as one batch, the
+/// cut pieces in batches of [`LANES`] and the dry triangles one by one, all in the body
+/// frame relative to the centre of mass.
 ///
-/// `rotation` is the body's; `offset = O − G` (body frame), from the centre of mass to the
-/// blocks' origin.
-pub(crate) fn sum_blocks<T: Real>(
+/// `offset = O − G` (body frame), from the centre of mass to the blocks' origin.
+pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     hull: &Hull<'_, T>,
     blocks: &[TriangleBlock<T>],
-    rotation: &nalgebra::Matrix3<T>,
     offset: &Vector3<T>,
     heights: HeightSource<'_, T>,
+    visitor: &mut V,
 ) -> LaneTotals<T> {
     let zero = T::zero();
+    let three = T::lit(3.0);
     let triangle_count = hull.triangles().len();
-    // S_F (x, y, z), S_τ (x, y, z) and Σ |c| of the triangles submerged whole, per lane.
+    // S_F (x, y, z), S_τ (x, y, z) about O and Σ |c| of the triangles submerged whole, by lane.
     let mut whole_sums = [[zero; LANES]; 7];
-    let mut cut = PressureSums::default();
-    let mut cut_area = zero;
+    // The whole triangles of a block for the visitor, and the cut pieces (summed here too).
+    let mut whole_lanes = SubmergedLanes::new();
+    let mut cut_lanes = SubmergedLanes::new();
+    let mut cut_entries = [LaneEntry::EMPTY; LANES];
     let mut waterline_length = zero;
     for (b, block) in blocks.iter().enumerate() {
         let mut h = [[zero; LANES]; 3];
@@ -144,47 +150,96 @@ pub(crate) fn sum_blocks<T: Real>(
             }
         }
         let crossed = sum_whole(&block.corners, &block.area_vectors, &h, &mut whole_sums);
+        let first = b * LANES;
+        let lanes_here = LANES.min(triangle_count - first);
+        if V::SUMS_PIECES {
+            let mut whole = [false; LANES];
+            let mut entries = [LaneEntry::EMPTY; LANES];
+            let mut live = None;
+            for l in 0..lanes_here {
+                if h[0][l] < zero && h[1][l] < zero && h[2][l] < zero {
+                    whole[l] = true;
+                    let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
+                    entries[l] = LaneEntry { triangle: first + l, vertices, kind: LaneKind::Whole };
+                    live = live.or(Some(l));
+                }
+            }
+            if let Some(live) = live {
+                whole_lanes.set_whole(&block.corners, &block.area_vectors, offset, &whole, live);
+                visitor.submerged_batch(&whole_lanes, &entries, LANES);
+            }
+        }
+        if V::VISITS_DRY {
+            let [h1, h2, h3] = &h;
+            for l in 0..lanes_here {
+                if h1[l] >= zero && h2[l] >= zero && h3[l] >= zero {
+                    let c = [block.area_vectors[0][l], block.area_vectors[1][l], block.area_vectors[2][l]];
+                    let sum = |axis: usize| {
+                        block.corners[axis][l]
+                            + block.corners[3 + axis][l]
+                            + block.corners[6 + axis][l]
+                            + offset[axis] * three
+                    };
+                    visitor.dry_lane(first + l, c, [sum(0), sum(1), sum(2)]);
+                }
+            }
+        }
         if crossed.iter().fold(0, |a, &c| a | c) == 0 {
             continue;
         }
-        for l in (0..LANES).filter(|&l| crossed[l] != 0) {
-            let t = b * LANES + l;
-            if t >= triangle_count {
-                break;
-            }
+        for l in (0..lanes_here).filter(|&l| crossed[l] != 0) {
+            let t = first + l;
             let corner = |i: usize| {
-                let v = Vector3::new(block.corners[3 * i][l], block.corners[3 * i + 1][l], block.corners[3 * i + 2][l]);
-                rotation * (v + offset)
+                let c = &block.corners;
+                Vector3::new(c[3 * i][l], c[3 * i + 1][l], c[3 * i + 2][l]) + offset
             };
-            let p = [corner(0), corner(1), corner(2)];
-            let mut add = |piece: &crate::SubmergedTriangle<T>| {
-                let c = piece.doubled_area_vector();
-                cut.add(piece, &c);
-                cut_area += c.norm();
+            let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
+            let mut push = |piece: &SubmergedTriangle<T>, kind: LaneKind| {
+                cut_entries[cut_lanes.len % LANES] = LaneEntry { triangle: t, vertices, kind };
+                cut_lanes.push(&piece.points, piece.depths);
+                if cut_lanes.len == LANES {
+                    flush(&mut cut_lanes, &cut_entries, visitor);
+                }
             };
-            match cut_triangle(p, [h[0][l], h[1][l], h[2][l]], t as u32) {
+            match cut_triangle([corner(0), corner(1), corner(2)], [h[0][l], h[1][l], h[2][l]], t as u32) {
                 TriangleCut::Dry => {}
-                TriangleCut::Submerged(piece) => add(&piece),
+                // Two corners under water and the third exactly on the surface.
+                TriangleCut::Submerged(piece) => push(&piece, LaneKind::LastPiece),
                 TriangleCut::OneBelow { piece, waterline } => {
-                    add(&piece);
+                    push(&piece, LaneKind::LastPiece);
                     waterline_length += waterline.length();
                 }
                 TriangleCut::TwoBelow { pieces, waterline } => {
-                    add(&pieces[0]);
-                    add(&pieces[1]);
+                    push(&pieces[0], LaneKind::Piece);
+                    push(&pieces[1], LaneKind::LastPiece);
                     waterline_length += waterline.length();
                 }
             }
         }
     }
+    if cut_lanes.len > 0 {
+        flush(&mut cut_lanes, &cut_entries, visitor);
+    }
+    let (cut, cut_area) = cut_lanes.totals();
     let sum = sum_lanes::<T>;
     let [fx, fy, fz, tx, ty, tz, doubled_area] = &whole_sums;
-    let force_body = Vector3::new(sum(fx), sum(fy), sum(fz));
-    let torque_body = Vector3::new(sum(tx), sum(ty), sum(tz));
+    let force = Vector3::new(sum(fx), sum(fy), sum(fz));
+    let torque_about_origin = Vector3::new(sum(tx), sum(ty), sum(tz));
     // About G instead of O: τ_G = τ_O + (O − G) × F, with F ∝ S_F / 6 and τ ∝ S_τ / 24.
-    let torque_about_com = torque_body + offset.cross(&force_body) * T::lit(4.0);
-    let whole = PressureSums::from_parts(rotation * force_body, rotation * torque_about_com);
-    LaneTotals { pressure: whole.merged(&cut), doubled_area: sum(doubled_area) + cut_area, waterline_length }
+    let torque = torque_about_origin + offset.cross(&force) * T::lit(4.0);
+    LaneTotals {
+        pressure: PressureSums::from_parts(force, torque).merged(&cut),
+        doubled_area: sum(doubled_area) + cut_area,
+        waterline_length,
+    }
+}
+
+/// Sums a batch of cut pieces and hands it to the visitor.
+#[inline(always)]
+fn flush<T: Real, V: PassVisitor<T>>(lanes: &mut SubmergedLanes<T>, entries: &[LaneEntry; LANES], visitor: &mut V) {
+    let count = lanes.len;
+    lanes.sum_batch();
+    visitor.submerged_batch(lanes, entries, count);
 }
 
 /// Corner heights `h = h₀ + k · v` of a block in still water.

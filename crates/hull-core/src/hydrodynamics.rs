@@ -599,6 +599,9 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             WaterVelocity::PerVertex(velocities) => {
                 for (l, entry) in entries.iter().enumerate().take(count) {
+                    if entry.kind == LaneKind::Empty {
+                        continue;
+                    }
                     let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
                     let u = interpolate(self.points, velocities, entry.vertices, entry.kind, &at);
                     (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
@@ -642,7 +645,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             self.lanes[0] = sums;
             // The wetted surface's extent along the flow, over the pieces' corners; lanes past
-            // `count` keep the empty range.
+            // `count` keep the empty range (and empty lanes repeat a live lane's corners).
             let d = self.flow_direction;
             let (mut lo, mut hi) = ([T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]);
             for l in 0..LANES {
@@ -721,6 +724,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             let velocity = Vector3::new(v[0][l], v[1][l], v[2][l]);
             let flux = area[l] * v_normal[l];
             match entry.kind {
+                LaneKind::Empty => {}
                 // A triangle submerged whole: its own single piece, and no dry part for the
                 // wind.
                 LaneKind::Whole => {
@@ -823,22 +827,42 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         if self.params.slamming.is_some() {
             self.previous_flux[t] = T::zero();
         }
-        if let Some(wind) = &self.wind {
+        if self.wind.is_some() {
             let [a, b, c] = indices.map(|i| self.points[i]);
             // Component by component (on `Vector3` temporaries the compiler shuffles three-wide
-            // lanes into four-wide registers at every step): (c·ŵ)/2 with c = (b − a) × (c − a).
+            // lanes into four-wide registers at every step): c = (b − a) × (c − a).
             let (ux, uy, uz) = (b.x - a.x, b.y - a.y, b.z - a.z);
             let (vx, vy, vz) = (c.x - a.x, c.y - a.y, c.z - a.z);
-            let w = &wind.direction;
-            let weight =
-                ((uy * vz - uz * vy) * w.x + (uz * vx - ux * vz) * w.y + (ux * vy - uy * vx) * w.z) * T::lit(0.5);
-            if weight > T::zero() {
-                let third = weight / T::lit(3.0);
-                self.air_weight += weight;
-                self.air_arm.x += (a.x + b.x + c.x) * third;
-                self.air_arm.y += (a.y + b.y + c.y) * third;
-                self.air_arm.z += (a.z + b.z + c.z) * third;
-            }
+            let doubled_area = [uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx];
+            self.dry_air(doubled_area, [a.x + b.x + c.x, a.y + b.y + c.y, a.z + b.z + c.z]);
+        }
+    }
+
+    /// [`Self::dry_triangle`] with the triangle's doubled area vector `c` and corner sum
+    /// `a + b + c` (relative to G) already known, as the body-frame blocks store them.
+    #[inline(always)]
+    pub(crate) fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]) {
+        if self.params.slamming.is_some() {
+            self.previous_flux[t] = T::zero();
+        }
+        if self.wind.is_some() {
+            self.dry_air(doubled_area, corner_sum);
+        }
+    }
+
+    /// The air on a dry triangle: weight `(c·ŵ)/2` where it faces the wind, at the centroid
+    /// `corner_sum / 3`.
+    #[inline(always)]
+    fn dry_air(&mut self, c: [T; 3], corner_sum: [T; 3]) {
+        let Some(wind) = &self.wind else { return };
+        let w = &wind.direction;
+        let weight = (c[0] * w.x + c[1] * w.y + c[2] * w.z) * T::lit(0.5);
+        if weight > T::zero() {
+            let third = weight / T::lit(3.0);
+            self.air_weight += weight;
+            self.air_arm.x += corner_sum[0] * third;
+            self.air_arm.y += corner_sum[1] * third;
+            self.air_arm.z += corner_sum[2] * third;
         }
     }
 

@@ -77,7 +77,7 @@ pub use real::Real;
 #[cfg(feature = "alloc")]
 pub use step::Scratch;
 pub use step::{
-    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_hydrostatics,
+    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_forces_without_pieces, compute_hydrostatics,
     compute_hydrostatics_without_pieces,
 };
 pub use water::WaterSurface;

@@ -205,27 +205,35 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
 ///
 /// The hydrostatic-only path uses `()`, whose empty methods compile away, so switching the
 /// hydrodynamic terms off costs nothing in the loop.
-trait PassVisitor<T: Real> {
+pub(crate) trait PassVisitor<T: Real> {
     /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
     const VISITS_DRY: bool;
+    /// Whether the submerged pieces are handed to the visitor at all.
+    const SUMS_PIECES: bool;
     /// A batch of `count` submerged pieces, just summed (see
     /// [`HydrodynamicPass::submerged_batch`]).
     fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize);
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
+    /// The same, with its doubled area vector and corner sum known (relative to G).
+    fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]);
 }
 
 impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
+    const SUMS_PIECES: bool = false;
     #[inline(always)]
     fn submerged_batch(&mut self, _: &SubmergedLanes<T>, _: &[LaneEntry; LANES], _: usize) {}
     #[inline(always)]
     fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
+    #[inline(always)]
+    fn dry_lane(&mut self, _: usize, _: [T; 3], _: [T; 3]) {}
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
     const VISITS_DRY: bool = true;
+    const SUMS_PIECES: bool = true;
     #[inline(always)]
     fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
         HydrodynamicPass::submerged_batch(self, lanes, entries, count);
@@ -233,6 +241,10 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     #[inline(always)]
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
         HydrodynamicPass::dry_triangle(self, t, indices);
+    }
+    #[inline(always)]
+    fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]) {
+        HydrodynamicPass::dry_lane(self, t, doubled_area, corner_sum);
     }
 }
 
@@ -434,59 +446,217 @@ pub fn compute_hydrostatics_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>
     buffers: &mut StepBuffers<'_, T>,
 ) -> Result<WaterForces<T>, StepError> {
     fluid.validate()?;
-    let blocks = hull.lanes().ok_or(StepError::NoTriangleBlocks)?;
-    if !pose.is_valid() || !time.is_finite() {
-        return Err(StepError::NonFinitePose);
+    let frame = BodyFrame::new(hull, pose)?;
+    let heights = frame.heights(hull, pose, water, time, false, buffers.points_ws, buffers.heights)?;
+    let sums = body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut ());
+    let mut breakdown = ForceBreakdown::zero();
+    breakdown.hydrostatic = frame.to_world(sums.pressure.wrench(fluid.specific_weight()));
+    finish(hull, frame.com_ws, &frame.totals(&sums), breakdown)
+}
+
+/// The body frame of the steps without pieces: the rotation, the blocks and their origin.
+struct BodyFrame<'a, T: Real> {
+    blocks: &'a [body_lanes::TriangleBlock<T>],
+    rotation: nalgebra::Matrix3<T>,
+    com_ws: Point3<T>,
+    /// `O − G`, body frame: from the centre of mass to the blocks' origin (the centroid).
+    offset: Vector3<T>,
+}
+
+impl<'a, T: Real> BodyFrame<'a, T> {
+    fn new(hull: &Hull<'a, T>, pose: &BodyPose<T>) -> Result<Self, StepError> {
+        let blocks = hull.lanes().ok_or(StepError::NoTriangleBlocks)?;
+        if !pose.is_valid() {
+            return Err(StepError::NonFinitePose);
+        }
+        Ok(Self {
+            blocks,
+            rotation: pose.position.rotation.to_rotation_matrix().into_inner(),
+            com_ws: pose.center_of_mass_ws(),
+            offset: hull.properties().centroid - pose.center_of_mass,
+        })
     }
-    let rotation = pose.position.rotation.to_rotation_matrix().into_inner();
-    let com_ws = pose.center_of_mass_ws();
-    let origin = hull.properties().centroid;
-    // O − G, body frame: from the centre of mass to the blocks' origin.
-    let offset = origin - pose.center_of_mass;
-    // The world's up in the body frame: h(v) = (G_y − η) + k · (v − G).
-    let k = Vector3::new(rotation.m21, rotation.m22, rotation.m23);
-    let heights = if let Some(level) = water.uniform_elevation() {
-        if !level.is_finite() {
-            return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
+
+    /// The corner heights: linear in the body-frame position in still water,
+    /// `h(v) = (G_y − η) + k · (v − G)` with `k = Rᵀ ŷ` (the world's up in the body frame);
+    /// otherwise, or with `per_vertex`, one water query per vertex into `points_ws` and
+    /// `heights`.
+    #[allow(clippy::too_many_arguments)]
+    fn heights<'h, W: WaterSurface<T> + ?Sized>(
+        &self,
+        hull: &Hull<'_, T>,
+        pose: &BodyPose<T>,
+        water: &W,
+        time: T,
+        per_vertex: bool,
+        points_ws: &mut [Point3<T>],
+        heights: &'h mut [T],
+    ) -> Result<HeightSource<'h, T>, StepError> {
+        if !time.is_finite() {
+            return Err(StepError::NonFinitePose);
         }
-        let h0 = (com_ws.y - level) + k.dot(&offset);
-        // Every |h| ≤ |h₀| + Σ |k_i| max|v_i − O_i| over the bounding box: when that bound is
-        // finite, so is every height.
-        let (lo, hi) = (hull.properties().bounds_min - origin, hull.properties().bounds_max - origin);
-        let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
-        if !(h0.abs() + reach).is_finite() {
-            return Err(StepError::NonFiniteResult);
+        let r = &self.rotation;
+        let k = Vector3::new(r.m21, r.m22, r.m23);
+        if let Some(level) = water.uniform_elevation().filter(|_| !per_vertex) {
+            if !level.is_finite() {
+                return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
+            }
+            let h0 = (self.com_ws.y - level) + k.dot(&self.offset);
+            // Every |h| ≤ |h₀| + Σ |k_i| max|v_i − O_i| over the bounding box: when that
+            // bound is finite, so is every height.
+            let origin = hull.properties().centroid;
+            let (lo, hi) = (hull.properties().bounds_min - origin, hull.properties().bounds_max - origin);
+            let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
+            if !(h0.abs() + reach).is_finite() {
+                return Err(StepError::NonFiniteResult);
+            }
+            return Ok(HeightSource::Linear { k, h0 });
         }
-        HeightSource::Linear { k, h0 }
-    } else {
         let n = hull.vertices().len();
-        check_len(BufferKind::PointsWorld, buffers.points_ws.len(), n)?;
-        check_len(BufferKind::Heights, buffers.heights.len(), n)?;
-        let (points_ws, heights) = (&mut buffers.points_ws[..n], &mut buffers.heights[..n]);
+        check_len(BufferKind::PointsWorld, points_ws.len(), n)?;
+        check_len(BufferKind::Heights, heights.len(), n)?;
+        let (points_ws, heights) = (&mut points_ws[..n], &mut heights[..n]);
         for (v, ws) in hull.vertices().iter().zip(points_ws.iter_mut()) {
-            *ws = com_ws + rotation * (v - pose.center_of_mass);
+            *ws = self.com_ws + r * (v - pose.center_of_mass);
         }
         water.elevations(points_ws, time, heights)?;
         for (vertex, (h, v)) in heights.iter_mut().zip(hull.vertices()).enumerate() {
             if !h.is_finite() {
                 return Err(StepError::NonFiniteWaterHeight { vertex });
             }
-            *h = (com_ws.y - *h) + k.dot(&(v - pose.center_of_mass));
+            *h = (self.com_ws.y - *h) + k.dot(&(v - pose.center_of_mass));
         }
-        HeightSource::PerVertex(heights)
-    };
-    let sums = body_lanes::sum_blocks(hull, blocks, &rotation, &offset, heights);
-    let totals = PassTotals {
-        pressure: sums.pressure,
-        doubled_area: sums.doubled_area,
-        waterline_length: sums.waterline_length,
-        submerged_count: 0,
-        waterline_count: 0,
-    };
-    let (force, torque) = totals.pressure.wrench(fluid.specific_weight());
+        Ok(HeightSource::PerVertex(heights))
+    }
+
+    /// A body-frame wrench in the world: `(R F, R τ)`.
+    fn to_world(&self, (force, torque): (Vector3<T>, Vector3<T>)) -> Wrench<T> {
+        Wrench { force: self.rotation * force, torque: self.rotation * torque }
+    }
+
+    fn totals(&self, sums: &body_lanes::LaneTotals<T>) -> PassTotals<T> {
+        PassTotals {
+            pressure: sums.pressure,
+            doubled_area: sums.doubled_area,
+            waterline_length: sums.waterline_length,
+            submerged_count: 0,
+            waterline_count: 0,
+        }
+    }
+}
+
+/// [`compute_forces`] without the submerged triangles: the same forces (to rounding), with
+/// every term the per-triangle ones included, computed in the body frame from the hull's
+/// triangle blocks as [`compute_hydrostatics_without_pieces`] does; nothing is written to
+/// `buffers.submerged` or `buffers.waterline` (the counts are zero).
+///
+/// The body's motion, the water's velocity and the wind are turned into the body frame
+/// (`Rᵀ v`), the terms summed there, and every wrench turned back (`R F`, `R τ`): the
+/// formulas do not depend on the frame. Buffers: `buffers.previous_flux` as in
+/// [`compute_forces`] (the same history, so the two steps can be mixed on one body); in
+/// water that is not still, `buffers.points_ws` and `buffers.heights` (one per vertex); with
+/// a hydrodynamic term on, `buffers.points_rel` (one per vertex, written with the body-frame
+/// `v − G`), and in water whose velocity is not uniform `buffers.water_velocities`.
+///
+/// Errors as [`compute_forces`], and [`StepError::NoTriangleBlocks`] for a hull without
+/// blocks.
+#[allow(clippy::too_many_arguments)]
+pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
+    hull: &Hull<'_, T>,
+    pose: &BodyPose<T>,
+    motion: &BodyMotion<T>,
+    water: &W,
+    time: T,
+    dt: T,
+    fluid: &Fluid<T>,
+    params: &HydrodynamicParams<T>,
+    buffers: &mut StepBuffers<'_, T>,
+) -> Result<WaterForces<T>, StepError> {
+    fluid.validate()?;
+    params.validate()?;
+    if !motion.is_valid() {
+        return Err(StepError::NonFiniteMotion);
+    }
+    if !(dt.is_finite() && dt > T::zero()) {
+        return Err(StepError::InvalidTimeStep);
+    }
+    let n = hull.vertices().len();
+    if params.slamming.is_some() {
+        check_len(BufferKind::PreviousFlux, buffers.previous_flux.len(), hull.triangles().len())?;
+    }
+    if params.needs_pass() {
+        check_len(BufferKind::PointsRelative, buffers.points_rel.len(), n)?;
+    }
+    let frame = BodyFrame::new(hull, pose)?;
+    let StepBuffers { points_ws, points_rel, heights, water_velocities, previous_flux, .. } = buffers;
+    // The water's velocity per vertex needs the vertices' world points and heights.
+    let velocity_per_vertex =
+        params.needs_pass() && params.needs_water_velocity() && water.uniform_velocity().is_none();
+    let heights = frame.heights(hull, pose, water, time, velocity_per_vertex, points_ws, heights)?;
+    let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
     let mut breakdown = ForceBreakdown::zero();
-    breakdown.hydrostatic = Wrench { force, torque };
-    finish(hull, com_ws, &totals, breakdown)
+    let sums = if params.needs_pass() {
+        let to_body = frame.rotation.transpose();
+        let points_rel = &mut points_rel[..n];
+        for (v, rel) in hull.vertices().iter().zip(points_rel.iter_mut()) {
+            *rel = v - pose.center_of_mass;
+        }
+        let water_velocity = match (water.uniform_velocity(), &heights) {
+            (Some(u), _) => WaterVelocity::Uniform(to_body * u),
+            (None, HeightSource::PerVertex(per_vertex)) if velocity_per_vertex => {
+                check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
+                let velocities = &mut water_velocities[..n];
+                water_velocities_of_wet_triangles(
+                    hull.triangles(),
+                    &points_ws[..n],
+                    per_vertex,
+                    water,
+                    time,
+                    velocities,
+                )?;
+                for u in velocities.iter_mut().filter(|u| u.x.is_finite()) {
+                    *u = to_body * *u;
+                }
+                WaterVelocity::PerVertex(velocities)
+            }
+            _ => WaterVelocity::Uniform(Vector3::zeros()),
+        };
+        let mut body_params = *params;
+        if let Some(air) = &mut body_params.air {
+            air.wind = to_body * air.wind;
+        }
+        let body_motion = BodyMotion {
+            linear_velocity: to_body * motion.linear_velocity,
+            angular_velocity: to_body * motion.angular_velocity,
+            mass: motion.mass,
+        };
+        let mut pass = HydrodynamicPass::new(
+            dt,
+            body_motion,
+            &body_params,
+            hull.properties().area,
+            previous_flux,
+            points_rel,
+            water_velocity,
+            to_body * relative_velocity,
+        );
+        let sums = body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut pass);
+        let [viscous, pressure_drag, suction, slamming, air] = pass.finish(fluid.density, relative_velocity.norm());
+        let world = |w: Wrench<T>| frame.to_world((w.force, w.torque));
+        (breakdown.viscous, breakdown.pressure_drag, breakdown.suction, breakdown.slamming, breakdown.air) =
+            (world(viscous), world(pressure_drag), world(suction), world(slamming), world(air));
+        sums
+    } else {
+        body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut ())
+    };
+    breakdown.hydrostatic = frame.to_world(sums.pressure.wrench(fluid.specific_weight()));
+    if let Some(damping) = &params.damping {
+        let hull_area = hull.properties().area;
+        let ratio =
+            if hull_area > T::zero() { (sums.doubled_area * T::lit(0.5) / hull_area).min(T::one()) } else { T::zero() };
+        breakdown.damping = damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity);
+    }
+    finish(hull, frame.com_ws, &frame.totals(&sums), breakdown)
 }
 
 /// The whole step with the hydrodynamic forces: hydrostatics plus every term switched on in
@@ -744,6 +914,25 @@ impl<T: Real> Scratch<T> {
     ) -> Result<WaterForces<T>, StepError> {
         self.counts = (0, 0);
         compute_hydrostatics_without_pieces(hull, pose, water, time, fluid, &mut self.buffers())
+    }
+
+    /// [`compute_forces_without_pieces`] with these buffers, keeping the slamming history
+    /// here (the same history as [`Scratch::compute_forces`]'s); [`Scratch::submerged`] and
+    /// [`Scratch::waterline`] are empty afterwards.
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute_forces_without_pieces<W: WaterSurface<T> + ?Sized>(
+        &mut self,
+        hull: &Hull<'_, T>,
+        pose: &BodyPose<T>,
+        motion: &BodyMotion<T>,
+        water: &W,
+        time: T,
+        dt: T,
+        fluid: &Fluid<T>,
+        params: &HydrodynamicParams<T>,
+    ) -> Result<WaterForces<T>, StepError> {
+        self.counts = (0, 0);
+        compute_forces_without_pieces(hull, pose, motion, water, time, dt, fluid, params, &mut self.buffers())
     }
 
     /// The last step's submerged triangles.

@@ -117,6 +117,13 @@ pub struct FloatingBody {
     pub rudders: Vec<Rudder>,
     /// Hydrodynamic parameters for this body; `None` uses the set's.
     pub params: Option<HydrodynamicParams<f32>>,
+    /// Whether the updates write the submerged triangles and waterline segments
+    /// ([`HullPart::submerged`], [`FloatingBody::submerged_triangles_ws`], the recorder's
+    /// wetted surface and draft). On by default. Off, the updates use the solver's step
+    /// without pieces (`compute_forces_without_pieces`: the same forces to rounding, about
+    /// 1.3× faster) and those are empty; the forces, wetted area and waterline length are
+    /// still there.
+    pub keep_pieces: bool,
     applied: Wrench<f32>,
     forces: BodyForces,
     status: Result<(), SkipReason>,
@@ -213,8 +220,12 @@ impl FloatingBody {
         for part in &mut self.parts {
             let share = part.mesh.properties().area / self.hull_area;
             let motion = BodyMotion { linear_velocity, angular_velocity, mass: rb.mass() * share };
-            let result =
-                part.scratch.compute_forces(&part.mesh.as_hull(), &pose, &motion, water, time, dt, fluid, &per_hull);
+            let hull = part.mesh.as_hull();
+            let result = if self.keep_pieces {
+                part.scratch.compute_forces(&hull, &pose, &motion, water, time, dt, fluid, &per_hull)
+            } else {
+                part.scratch.compute_forces_without_pieces(&hull, &pose, &motion, water, time, dt, fluid, &per_hull)
+            };
             part.last = result.ok();
             let forces = result.map_err(SkipReason::Solver)?;
             let b = &mut out.breakdown;
@@ -363,6 +374,7 @@ impl FloatingBodySet {
             thrusters: Vec::new(),
             rudders: Vec::new(),
             params: None,
+            keep_pieces: true,
             applied: Wrench::zero(),
             forces: BodyForces::zero(com, hull_area),
             status: Ok(()),
