@@ -38,6 +38,12 @@ use crate::step::PassVisitor;
 /// array per coordinate: the layout the step without pieces reads as vector code. Built once
 /// with the hull ([`Hull::with_lanes`], [`OwnedHull`](crate::OwnedHull)); the lanes past
 /// the last triangle are zero (no area, so they add nothing).
+///
+/// The triangles are stored in the Z-order (Morton order) of their centroids, not the
+/// mesh's order, so that the eight of a block are neighbours: at any pose most blocks are
+/// then under water or out of it as a whole, whatever order the mesh came in (a ship's
+/// strips from keel to deck would otherwise put the waterline in every block). Each lane
+/// keeps its triangle's index in the mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleBlock<T> {
     /// Corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]` relative to `O`, m.
@@ -46,13 +52,15 @@ pub struct TriangleBlock<T> {
     pub(crate) area_vectors: [[T; LANES]; 4],
     /// The corners' vertex indices (for heights from a water query).
     pub(crate) vertices: [[u32; LANES]; 3],
+    /// Each lane's triangle index in the mesh (its slamming history, its pieces' source).
+    pub(crate) triangles: [u32; LANES],
 }
 
 impl<T: Real> TriangleBlock<T> {
     /// A block of zero-area triangles at vertex 0.
     pub fn empty() -> Self {
         let zero = [T::zero(); LANES];
-        Self { corners: [zero; 9], area_vectors: [zero; 4], vertices: [[0; LANES]; 3] }
+        Self { corners: [zero; 9], area_vectors: [zero; 4], vertices: [[0; LANES]; 3], triangles: [0; LANES] }
     }
 }
 
@@ -68,8 +76,107 @@ pub fn block_count(triangle_count: usize) -> usize {
     triangle_count.div_ceil(LANES)
 }
 
-/// Fills `blocks` (exactly [`block_count`] long) from the mesh, relative to `origin`.
+/// Fills `blocks` (exactly [`block_count`] long) from the mesh, relative to `origin`, in
+/// the Z-order of the triangles' centroids (a heapsort in place: no allocation, and the
+/// same order for the same mesh).
 pub(crate) fn fill_blocks<T: Real>(
+    vertices: &[Point3<T>],
+    triangles: &[[u32; 3]],
+    origin: &Point3<T>,
+    blocks: &mut [TriangleBlock<T>],
+) {
+    fill_in_mesh_order(vertices, triangles, origin, blocks);
+    let n = triangles.len();
+    let (lo, hi) =
+        vertices.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
+            let v = (v - origin).map(|c| c.to_f64());
+            (lo.inf(&v), hi.sup(&v))
+        });
+    let key = |blocks: &[TriangleBlock<T>], p: usize| {
+        let (block, l) = (&blocks[p / LANES], p % LANES);
+        let centroid = Vector3::from_fn(|axis, _| {
+            let c = &block.corners;
+            (c[axis][l].to_f64() + c[3 + axis][l].to_f64() + c[6 + axis][l].to_f64()) / 3.0
+        });
+        morton_key(&centroid, &lo, &hi)
+    };
+    // Heapsort of the positions 0..n by key.
+    let sift_down = |blocks: &mut [TriangleBlock<T>], mut root: usize, end: usize| loop {
+        let mut child = 2 * root + 1;
+        if child >= end {
+            break;
+        }
+        if child + 1 < end && key(blocks, child + 1) > key(blocks, child) {
+            child += 1;
+        }
+        if key(blocks, root) >= key(blocks, child) {
+            break;
+        }
+        swap_lanes(blocks, root, child);
+        root = child;
+    };
+    for start in (0..n / 2).rev() {
+        sift_down(blocks, start, n);
+    }
+    for end in (1..n).rev() {
+        swap_lanes(blocks, 0, end);
+        sift_down(blocks, 0, end);
+    }
+}
+
+/// The Z-order key of a point in the box `[lo, hi]`: 21 bits per axis, interleaved.
+fn morton_key(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> u64 {
+    let scale = f64::from((1u32 << 21) - 1);
+    let mut key = 0u64;
+    for axis in 0..3 {
+        let span = hi[axis] - lo[axis];
+        let unit = if span > 0.0 { ((p[axis] - lo[axis]) / span).clamp(0.0, 1.0) } else { 0.0 };
+        key |= spread_bits((unit * scale) as u64) << axis;
+    }
+    key
+}
+
+/// The low 21 bits of `x`, two zero bits between each (`…b₂b₁b₀` → `…b₂00b₁00b₀`).
+fn spread_bits(x: u64) -> u64 {
+    let mut x = x & 0x1f_ffff;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    (x | x << 2) & 0x1249_2492_4924_9249
+}
+
+/// Swaps two lanes (positions `block · LANES + lane`) of the blocks, every field.
+fn swap_lanes<T: Real>(blocks: &mut [TriangleBlock<T>], a: usize, b: usize) {
+    let (ba, la, bb, lb) = (a / LANES, a % LANES, b / LANES, b % LANES);
+    let read = |blocks: &[TriangleBlock<T>], bi: usize, l: usize| {
+        let block = &blocks[bi];
+        (
+            block.corners.map(|c| c[l]),
+            block.area_vectors.map(|c| c[l]),
+            block.vertices.map(|c| c[l]),
+            block.triangles[l],
+        )
+    };
+    let write = |blocks: &mut [TriangleBlock<T>], bi: usize, l: usize, lane: ([T; 9], [T; 4], [u32; 3], u32)| {
+        let block = &mut blocks[bi];
+        for (out, value) in block.corners.iter_mut().zip(lane.0) {
+            out[l] = value;
+        }
+        for (out, value) in block.area_vectors.iter_mut().zip(lane.1) {
+            out[l] = value;
+        }
+        for (out, value) in block.vertices.iter_mut().zip(lane.2) {
+            out[l] = value;
+        }
+        block.triangles[l] = lane.3;
+    };
+    let (lane_a, lane_b) = (read(blocks, ba, la), read(blocks, bb, lb));
+    write(blocks, ba, la, lane_b);
+    write(blocks, bb, lb, lane_a);
+}
+
+fn fill_in_mesh_order<T: Real>(
     vertices: &[Point3<T>],
     triangles: &[[u32; 3]],
     origin: &Point3<T>,
@@ -90,6 +197,7 @@ pub(crate) fn fill_blocks<T: Real>(
             block.area_vectors[axis][l] = c[axis];
         }
         block.area_vectors[3][l] = c.norm();
+        block.triangles[l] = t as u32;
     }
 }
 
@@ -160,7 +268,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                 if h[0][l] < zero && h[1][l] < zero && h[2][l] < zero {
                     whole[l] = true;
                     let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
-                    entries[l] = LaneEntry { triangle: first + l, vertices, kind: LaneKind::Whole };
+                    entries[l] = LaneEntry { triangle: block.triangles[l] as usize, vertices, kind: LaneKind::Whole };
                     live = live.or(Some(l));
                 }
             }
@@ -180,7 +288,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                             + block.corners[6 + axis][l]
                             + offset[axis] * three
                     };
-                    visitor.dry_lane(first + l, c, [sum(0), sum(1), sum(2)]);
+                    visitor.dry_lane(block.triangles[l] as usize, c, [sum(0), sum(1), sum(2)]);
                 }
             }
         }
@@ -188,7 +296,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             continue;
         }
         for l in (0..lanes_here).filter(|&l| crossed[l] != 0) {
-            let t = first + l;
+            let t = block.triangles[l] as usize;
             let corner = |i: usize| {
                 let c = &block.corners;
                 Vector3::new(c[3 * i][l], c[3 * i + 1][l], c[3 * i + 2][l]) + offset
@@ -302,4 +410,48 @@ fn sum_whole<T: Real>(
 /// Checks that `storage` holds the blocks of a hull of `triangle_count` triangles.
 pub(crate) fn check_storage<T>(storage: &[TriangleBlock<T>], triangle_count: usize) -> Result<(), StepError> {
     check_len(BufferKind::TriangleBlocks, storage.len(), block_count(triangle_count))
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bits_spread_three_apart() {
+        assert_eq!(spread_bits(0b111), 0b1001001);
+        assert_eq!(spread_bits(1 << 20), 1 << 60);
+        assert_eq!(spread_bits(0x1f_ffff).count_ones(), 21);
+    }
+
+    #[test]
+    fn blocks_hold_every_triangle_once_in_z_order() {
+        let hull = crate::shapes::wigley(8.0f64, 1.3, 0.5, 0.5, 30, 8).unwrap();
+        let view = hull.as_hull();
+        let blocks = view.lanes().unwrap();
+        let n = view.triangles().len();
+        let mut seen = alloc::vec![false; n];
+        let (lo, hi) = (
+            view.properties().bounds_min - view.properties().centroid,
+            view.properties().bounds_max - view.properties().centroid,
+        );
+        let mut previous = 0u64;
+        for p in 0..n {
+            let (block, l) = (&blocks[p / LANES], p % LANES);
+            let t = block.triangles[l] as usize;
+            assert!(!seen[t], "triangle {t} twice");
+            seen[t] = true;
+            // The lane is that triangle: its vertices and corners.
+            let tri = view.triangles()[t];
+            assert_eq!([0, 1, 2].map(|c| block.vertices[c][l]), tri);
+            let a = view.vertices()[tri[0] as usize] - view.properties().centroid;
+            assert_eq!([block.corners[0][l], block.corners[1][l], block.corners[2][l]], [a.x, a.y, a.z]);
+            let centroid = Vector3::from_fn(|axis, _| {
+                (block.corners[axis][l] + block.corners[3 + axis][l] + block.corners[6 + axis][l]) / 3.0
+            });
+            let key = morton_key(&centroid, &lo, &hi);
+            assert!(key >= previous, "position {p} out of order");
+            previous = key;
+        }
+        assert!(seen.iter().all(|&s| s));
+    }
 }

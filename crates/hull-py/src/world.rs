@@ -508,6 +508,24 @@ impl Body {
         })
     }
 
+    /// Whether the steps build the submerged triangles and waterline segments of this body
+    /// (`forces.submerged_triangles`, `forces.waterline`, the recording's wetted surface).
+    /// `True` by default; `False` skips them (the forces, wetted area and waterline length
+    /// are the same to rounding) and steps the body faster.
+    #[getter]
+    fn get_keep_pieces(&self, py: Python<'_>) -> PyResult<bool> {
+        self.with(py, |w, e| Ok(w.floating.get(e.floating).is_none_or(|b| b.keep_pieces)))
+    }
+    #[setter]
+    fn set_keep_pieces(&self, py: Python<'_>, value: bool) -> PyResult<()> {
+        self.with_mut(py, |w, _, floating| {
+            if let Some(b) = w.floating.get_mut(floating) {
+                b.keep_pieces = value;
+            }
+            Ok(())
+        })
+    }
+
     /// Mass, kg.
     #[getter]
     fn mass(&self, py: Python<'_>) -> PyResult<f64> {

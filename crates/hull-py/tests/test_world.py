@@ -44,6 +44,29 @@ def test_teleport_and_velocity_setters() -> None:
     assert body.mass == pytest.approx(500.0, rel=1e-6)
 
 
+def test_a_body_without_pieces_floats_as_one_with_them() -> None:
+    # Two cubes, one with keep_pieces off: the same forces to f32 rounding at the first step,
+    # the same draft once settled, and no pieces for the second.
+    world = hull.World(water=hull.FlatWater(0.0, density=1000.0))
+    params = hull.Params(damping={"linear": 800.0, "angular": 130.0})
+    a = world.add_body(cube(), 600.0, position=(0.0, 0.3, 0.0), params=params)
+    b = world.add_body(cube(), 600.0, position=(3.0, 0.3, 0.0), params=params)
+    assert a.keep_pieces and b.keep_pieces
+    b.keep_pieces = False
+    assert not b.keep_pieces
+    world.step(1)
+    fa, fb = a.forces, b.forces
+    np.testing.assert_allclose(fb.force, fa.force, rtol=1e-5, atol=1e-2)
+    assert fb.wetted_area == pytest.approx(fa.wetted_area, rel=1e-5)
+    assert fb.waterline_length == pytest.approx(fa.waterline_length, rel=1e-5)
+    assert len(fa.submerged_triangles) > 0 and len(fb.submerged_triangles) == 0
+    world.run(40.0)
+    # Settled (every term but the hydrostatics vanishes at rest): the same Archimedes draft.
+    assert 0.5 - b.position[1] == pytest.approx(0.5 - a.position[1], abs=1e-3)
+    assert b.forces.force[1] == pytest.approx(a.forces.force[1], rel=1e-3)
+    assert b.forces.breakdown["hydrostatic"].force[1] == pytest.approx(600.0 * 9.81, rel=2e-3)
+
+
 def test_thrust_drives_a_barge() -> None:
     barge = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 0.8, 1.6)))
     world = hull.World()

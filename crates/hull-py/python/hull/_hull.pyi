@@ -380,6 +380,9 @@ class Body:
     rotation: _Array
     linear_velocity: _Array
     angular_velocity: _Array
+    keep_pieces: bool
+    """Whether the steps build the submerged triangles and waterline (default ``True``);
+    ``False`` gives the same forces, faster, without them."""
     @property
     def mass(self) -> float: ...
     @property
