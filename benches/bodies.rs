@@ -40,9 +40,8 @@ fn bodies(c: &mut Criterion) {
     fleets(c, "bodies", &sea, true, true);
     // Still water: the target case (every force on, no wave queries).
     fleets(c, "bodies_still_water", &FlatWater::new(0.0f32), false, true);
-    // The same without the pieces (`FloatingBody::keep_pieces` off), in both waters.
+    // The same without the pieces (`FloatingBody::keep_pieces` off).
     fleets(c, "bodies_still_water_no_pieces", &FlatWater::new(0.0f32), false, false);
-    fleets(c, "bodies_no_pieces", &sea, false, false);
 }
 
 /// 1 to 1000 boats in `water`: the water forces, and with `and_step` also the forces plus

@@ -1,0 +1,119 @@
+//! The steps with and without pieces, timed in alternation in one process: the ratio of
+//! their costs stays meaningful on a shared machine whose speed drifts between criterion's
+//! groups (BENCHMARKS.md, "The steps without pieces").
+//!
+//! `cargo run --release --example pieces_ab` prints, per workload, the median over rounds
+//! of each step's time (ns per hull triangle; for the fleets of 100 boats, per triangle of
+//! all of them, through `FloatingBodySet::update_world`) and the median of the per-round
+//! ratios.
+
+use hull_core::water::{FlatWater, HeightField, WaterSurface};
+use hull_core::{Fluid, Hull, Scratch};
+use hull_rapier::{FloatingBodySet, HullSource};
+use hull_validation::workload::{every_force, heeled_pose, icosphere};
+use rapier3d::prelude::*;
+use std::hint::black_box;
+use std::time::Instant;
+
+const ROUNDS: usize = 31;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Times `a` and `b` alternately (`calls` each per round); prints ns per `elements`.
+fn ab(name: &str, elements: usize, calls: usize, mut a: impl FnMut(), mut b: impl FnMut()) {
+    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..ROUNDS {
+        let t0 = Instant::now();
+        (0..calls).for_each(|_| a());
+        let t1 = Instant::now();
+        (0..calls).for_each(|_| b());
+        let t2 = Instant::now();
+        let per = |d: std::time::Duration| d.as_secs_f64() * 1e9 / (calls * elements) as f64;
+        ta.push(per(t1 - t0));
+        tb.push(per(t2 - t1));
+        ratio.push((t1 - t0).as_secs_f64() / (t2 - t1).as_secs_f64());
+    }
+    println!(
+        "{name:<34} with pieces {:>7.2} ns  without {:>7.2} ns  ratio {:.2}",
+        median(ta),
+        median(tb),
+        median(ratio)
+    );
+}
+
+fn steps<W: WaterSurface<f32>>(name: &str, view: &Hull<'_, f32>, water: &W, every_force: bool, calls: usize) {
+    let (mut sa, mut sb) = (Scratch::new(view), Scratch::new(view));
+    let (pose, fluid) = (heeled_pose::<f32>(), Fluid::<f32>::sea_water());
+    let (motion, params) = self::every_force::<f32>();
+    let dt = 1.0 / 60.0;
+    let n = view.triangles().len();
+    if every_force {
+        ab(
+            name,
+            n,
+            calls,
+            || _ = black_box(sa.compute_forces(view, black_box(&pose), &motion, water, 0.0, dt, &fluid, &params)),
+            || {
+                let out =
+                    sb.compute_forces_without_pieces(view, black_box(&pose), &motion, water, 0.0, dt, &fluid, &params);
+                _ = black_box(out);
+            },
+        );
+    } else {
+        ab(
+            name,
+            n,
+            calls,
+            || _ = black_box(sa.compute_hydrostatics(view, black_box(&pose), water, 0.0, &fluid)),
+            || _ = black_box(sb.compute_hydrostatics_without_pieces(view, black_box(&pose), water, 0.0, &fluid)),
+        );
+    }
+}
+
+/// The `bodies_still_water` fleet of `benches/bodies.rs`: `boats` Wigley hulls of 1 498
+/// triangles, every force on (or, with `damping_only`, the hydrostatics and damping).
+fn fleet(boats: usize, keep_pieces: bool, damping_only: bool) -> (PhysicsWorld, FloatingBodySet) {
+    use hull_core::hydrodynamics::Damping;
+    use hull_core::{HydrodynamicParams, shapes};
+    let mut world = PhysicsWorld::default();
+    let mut floating = FloatingBodySet::new();
+    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).unwrap();
+    let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
+    let side = (boats as f32).sqrt().ceil() as usize;
+    for k in 0..boats {
+        let at = Vector::new(12.0 * (k % side) as f32, 0.0, 6.0 * (k / side) as f32);
+        let (body, _) = world
+            .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
+        let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone())).unwrap();
+        let boat = floating.get_mut(h).unwrap();
+        boat.keep_pieces = keep_pieces;
+        let rest = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
+        boat.params = Some(HydrodynamicParams { damping: Some(Damping::from_decay_time(mass, mass, 2.0)), ..rest });
+    }
+    (world, floating)
+}
+
+fn main() {
+    for subdivisions in [3, 5] {
+        let hull = icosphere::<f32>(subdivisions);
+        let view = hull.as_hull();
+        let n = view.triangles().len();
+        let calls = (2_000_000 / n).max(1);
+        let flat = FlatWater::new(0.0f32);
+        steps(&format!("hydrostatics, flat, {n}"), &view, &flat, false, calls);
+        steps(&format!("every force, flat, {n}"), &view, &flat, true, calls / 3);
+        let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
+        grid.set_origin([3.0 - 3.2, -2.0 - 3.2]).unwrap();
+        grid.fill(|x, z| 0.05 * x.sin() * z.cos()).unwrap();
+        steps(&format!("hydrostatics, height field, {n}"), &view, &grid, false, calls);
+    }
+    let water = FlatWater::new(0.0f32);
+    for (name, damping_only) in [("100 boats, every force", false), ("100 boats, hydrostatics + damping", true)] {
+        let (mut wa, mut fa) = fleet(100, true, damping_only);
+        let (mut wb, mut fb) = fleet(100, false, damping_only);
+        ab(name, 100 * 1498, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
+    }
+}
