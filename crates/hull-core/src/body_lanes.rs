@@ -1,5 +1,5 @@
-//! The hydrostatic step without submerged triangles: the hull's triangles kept in the body
-//! frame in structure-of-arrays blocks, and the pressure summed there.
+//! The steps without submerged triangles: the hull's triangles kept in the body frame in
+//! structure-of-arrays blocks, and the forces summed there.
 //!
 //! [`compute_hydrostatics`](crate::compute_hydrostatics) writes every submerged piece out,
 //! in the world orientation, for drawing and for the hydrodynamic terms; for that it
@@ -17,8 +17,12 @@
 //!   `S_F,w = R S_F`, `S_τ,w = R (S_τ + 4 (O − G) × S_F)` (moving the torque from the
 //!   blocks' origin `O` to the centre of mass; `4 S_F` because `F = −ρg S_F / 6` and
 //!   `τ = −ρg S_τ / 24`).
-//! - The few triangles the surface crosses are transformed and cut as in the full step
-//!   ([`cut_triangle`]), and their pieces summed in the world orientation.
+//! - The few triangles the surface crosses are cut as in the full step ([`cut_triangle`]),
+//!   in the body frame relative to the centre of mass, and their pieces summed in lanes.
+//! - With the hydrodynamic terms ([`compute_forces_without_pieces`](crate::compute_forces_without_pieces)),
+//!   the same pass hands each block's whole triangles, the cut pieces and the dry triangles to
+//!   the terms' pass, all in the body frame: the body's and the water's velocities and the
+//!   wind are turned into it, and every wrench back; the formulas do not depend on the frame.
 //!
 //! In other water the heights come from one query per vertex, as in the full step, and are
 //! gathered per triangle. The blocks' origin `O` is the hull's centroid
@@ -77,30 +81,27 @@ pub fn block_count(triangle_count: usize) -> usize {
 }
 
 /// Fills `blocks` (exactly [`block_count`] long) from the mesh, relative to `origin`, in
-/// the Z-order of the triangles' centroids (a heapsort in place: no allocation, and the
-/// same order for the same mesh).
+/// the Z-order of the triangles' centroids, ties broken by mesh index (so the order is
+/// unique: [`fill_blocks_sorted`] gives the same blocks). A heapsort in place: no
+/// allocation, `O(n log n)` with the keys recomputed at each comparison.
 pub(crate) fn fill_blocks<T: Real>(
     vertices: &[Point3<T>],
     triangles: &[[u32; 3]],
     origin: &Point3<T>,
     blocks: &mut [TriangleBlock<T>],
 ) {
-    fill_in_mesh_order(vertices, triangles, origin, blocks);
+    blocks.fill(TriangleBlock::empty());
+    for (t, tri) in triangles.iter().enumerate() {
+        write_lane(&mut blocks[t / LANES], t % LANES, vertices, origin, tri, t);
+    }
     let n = triangles.len();
-    let (lo, hi) =
-        vertices.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
-            let v = (v - origin).map(|c| c.to_f64());
-            (lo.inf(&v), hi.sup(&v))
-        });
+    let (lo, hi) = centered_bounds(vertices, origin);
     let key = |blocks: &[TriangleBlock<T>], p: usize| {
         let (block, l) = (&blocks[p / LANES], p % LANES);
-        let centroid = Vector3::from_fn(|axis, _| {
-            let c = &block.corners;
-            (c[axis][l].to_f64() + c[3 + axis][l].to_f64() + c[6 + axis][l].to_f64()) / 3.0
-        });
-        morton_key(&centroid, &lo, &hi)
+        let c = &block.corners;
+        let corners = [0, 1, 2].map(|k| Vector3::new(c[3 * k][l], c[3 * k + 1][l], c[3 * k + 2][l]));
+        (morton_key(&centroid(&corners), &lo, &hi), block.triangles[l])
     };
-    // Heapsort of the positions 0..n by key.
     let sift_down = |blocks: &mut [TriangleBlock<T>], mut root: usize, end: usize| loop {
         let mut child = 2 * root + 1;
         if child >= end {
@@ -122,6 +123,46 @@ pub(crate) fn fill_blocks<T: Real>(
         swap_lanes(blocks, 0, end);
         sift_down(blocks, 0, end);
     }
+}
+
+/// [`fill_blocks`] with a list of keys: the same blocks, sorted once (`OwnedHull`).
+#[cfg(feature = "alloc")]
+pub(crate) fn fill_blocks_sorted<T: Real>(
+    vertices: &[Point3<T>],
+    triangles: &[[u32; 3]],
+    origin: &Point3<T>,
+    blocks: &mut [TriangleBlock<T>],
+) {
+    let (lo, hi) = centered_bounds(vertices, origin);
+    let mut order: alloc::vec::Vec<(u64, u32)> = triangles
+        .iter()
+        .enumerate()
+        .map(|(t, tri)| {
+            let corners = tri.map(|k| vertices[k as usize] - origin);
+            (morton_key(&centroid(&corners), &lo, &hi), t as u32)
+        })
+        .collect();
+    order.sort_unstable();
+    blocks.fill(TriangleBlock::empty());
+    for (p, &(_, t)) in order.iter().enumerate() {
+        let t = t as usize;
+        write_lane(&mut blocks[p / LANES], p % LANES, vertices, origin, &triangles[t], t);
+    }
+}
+
+/// The bounding box of the vertices relative to `origin`, in f64.
+fn centered_bounds<T: Real>(vertices: &[Point3<T>], origin: &Point3<T>) -> (Vector3<f64>, Vector3<f64>) {
+    vertices.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
+        let v = (v - origin).map(|c| c.to_f64());
+        (lo.inf(&v), hi.sup(&v))
+    })
+}
+
+/// The centroid of three corners, in f64 (the sort key's point).
+fn centroid<T: Real>(corners: &[Vector3<T>; 3]) -> Vector3<f64> {
+    Vector3::from_fn(|axis, _| {
+        (corners[0][axis].to_f64() + corners[1][axis].to_f64() + corners[2][axis].to_f64()) / 3.0
+    })
 }
 
 /// The Z-order key of a point in the box `[lo, hi]`: 21 bits per axis, interleaved.
@@ -176,29 +217,28 @@ fn swap_lanes<T: Real>(blocks: &mut [TriangleBlock<T>], a: usize, b: usize) {
     write(blocks, bb, lb, lane_a);
 }
 
-fn fill_in_mesh_order<T: Real>(
+/// Writes mesh triangle `t` (`tri`) into lane `l` of `block`, relative to `origin`.
+fn write_lane<T: Real>(
+    block: &mut TriangleBlock<T>,
+    l: usize,
     vertices: &[Point3<T>],
-    triangles: &[[u32; 3]],
     origin: &Point3<T>,
-    blocks: &mut [TriangleBlock<T>],
+    tri: &[u32; 3],
+    t: usize,
 ) {
-    blocks.fill(TriangleBlock::empty());
-    for (t, tri) in triangles.iter().enumerate() {
-        let (block, l) = (&mut blocks[t / LANES], t % LANES);
-        let p = tri.map(|k| vertices[k as usize] - origin);
-        for (corner, point) in p.iter().enumerate() {
-            for axis in 0..3 {
-                block.corners[3 * corner + axis][l] = point[axis];
-            }
-            block.vertices[corner][l] = tri[corner];
-        }
-        let c = (p[1] - p[0]).cross(&(p[2] - p[0]));
+    let p = tri.map(|k| vertices[k as usize] - origin);
+    for (corner, point) in p.iter().enumerate() {
         for axis in 0..3 {
-            block.area_vectors[axis][l] = c[axis];
+            block.corners[3 * corner + axis][l] = point[axis];
         }
-        block.area_vectors[3][l] = c.norm();
-        block.triangles[l] = t as u32;
+        block.vertices[corner][l] = tri[corner];
     }
+    let c = (p[1] - p[0]).cross(&(p[2] - p[0]));
+    for axis in 0..3 {
+        block.area_vectors[axis][l] = c[axis];
+    }
+    block.area_vectors[3][l] = c.norm();
+    block.triangles[l] = t as u32;
 }
 
 /// Where the pass without pieces takes the corner heights from.
@@ -434,7 +474,7 @@ mod tests {
             view.properties().bounds_min - view.properties().centroid,
             view.properties().bounds_max - view.properties().centroid,
         );
-        let mut previous = 0u64;
+        let mut previous = (0u64, 0u32);
         for p in 0..n {
             let (block, l) = (&blocks[p / LANES], p % LANES);
             let t = block.triangles[l] as usize;
@@ -448,10 +488,14 @@ mod tests {
             let centroid = Vector3::from_fn(|axis, _| {
                 (block.corners[axis][l] + block.corners[3 + axis][l] + block.corners[6 + axis][l]) / 3.0
             });
-            let key = morton_key(&centroid, &lo, &hi);
+            let key = (morton_key(&centroid, &lo, &hi), t as u32);
             assert!(key >= previous, "position {p} out of order");
             previous = key;
         }
         assert!(seen.iter().all(|&s| s));
+        // The in-place sort of a borrowed hull gives the owned hull's blocks exactly.
+        let mut storage = alloc::vec![TriangleBlock::empty(); view.block_count()];
+        let borrowed = Hull::new(view.vertices(), view.triangles()).unwrap().with_lanes(&mut storage).unwrap();
+        assert_eq!(borrowed.lanes().unwrap(), blocks);
     }
 }

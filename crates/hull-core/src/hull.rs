@@ -116,8 +116,11 @@ impl<'a, T: Real> Hull<'a, T> {
     /// The hull with its triangle blocks, which the step without pieces
     /// ([`compute_hydrostatics_without_pieces`](crate::step::compute_hydrostatics_without_pieces))
     /// reads: `storage` (at least [`Hull::block_count`] long) is filled from the mesh here
-    /// and borrowed from then on, so it always describes this mesh. About 64 bytes per
-    /// triangle in `f32`, 116 in `f64`; allocates nothing.
+    /// and borrowed from then on, so it always describes this mesh. 68 bytes per triangle in
+    /// `f32`, 120 in `f64`; allocates nothing; sorts the triangles into Z-order in place (a
+    /// heapsort: about 1 s for 330k triangles on the project's machine, where
+    /// [`OwnedHull::new`], which may allocate a key list, takes 50 ms; the blocks are the
+    /// same).
     ///
     /// Errors: [`StepError::BufferTooSmall`] naming [`BufferKind::TriangleBlocks`](crate::BufferKind::TriangleBlocks).
     pub fn with_lanes(self, storage: &'a mut [TriangleBlock<T>]) -> Result<Self, StepError> {
@@ -385,7 +388,7 @@ impl<T: Real> OwnedHull<T> {
         properties: HullProperties<T>,
     ) -> Self {
         let mut lanes = alloc::vec![TriangleBlock::empty(); body_lanes::block_count(triangles.len())];
-        body_lanes::fill_blocks(&vertices, &triangles, &properties.centroid, &mut lanes);
+        body_lanes::fill_blocks_sorted(&vertices, &triangles, &properties.centroid, &mut lanes);
         Self { vertices, triangles, properties, lanes }
     }
 
