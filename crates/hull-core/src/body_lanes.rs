@@ -58,13 +58,99 @@ pub struct TriangleBlock<T> {
     pub(crate) vertices: [[u32; LANES]; 3],
     /// Each lane's triangle index in the mesh (its slamming history, its pieces' source).
     pub(crate) triangles: [u32; LANES],
+    /// The box around the block's corners: centre (x, y, z) and half extents, m.
+    pub(crate) bounds: [T; 6],
+    /// The block's pressure integrals as linear forms of the still-water heights (see
+    /// [`BlockIntegrals`]).
+    pub(crate) integrals: BlockIntegrals<T>,
+}
+
+/// The pressure sums of a block submerged whole, as linear forms in the heights' constants.
+///
+/// With the corner heights linear, `h(x) = h₀ + k · x`, a triangle's depths are
+/// `dᵢ = −h₀ − k · xᵢ`, and its sums (see [`PressureSums`]) are linear in `h₀` and `k`:
+/// with `s = x₁ + x₂ + x₃`, `u = s × c`, `vᵢ = xᵢ × c`,
+///
+/// - `S_F = c Σd = −3 h₀ c − (c sᵀ) k`;
+/// - `S_τ = M × c = Σd u + Σ dᵢ vᵢ = −4 h₀ u − (u sᵀ + Σ vᵢ xᵢᵀ) k` (as `Σ vᵢ = u`).
+///
+/// Summed over the block's triangles once, at construction: a block that is under water as
+/// a whole then costs 25 additions per step, not a pass over its eight lanes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BlockIntegrals<T> {
+    /// `Σ c`, m².
+    pub(crate) c: [T; 3],
+    /// `Σ c sᵀ`, m³, row-major.
+    pub(crate) cs: [T; 9],
+    /// `Σ u`, m³.
+    pub(crate) u: [T; 3],
+    /// `Σ (u sᵀ + Σᵢ vᵢ xᵢᵀ)`, m⁴, row-major.
+    pub(crate) q: [T; 9],
+    /// `Σ |c|`, m².
+    pub(crate) doubled_area: T,
+}
+
+impl<T: Real> BlockIntegrals<T> {
+    fn zero() -> Self {
+        let zero = T::zero();
+        Self { c: [zero; 3], cs: [zero; 9], u: [zero; 3], q: [zero; 9], doubled_area: zero }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, other: &Self) {
+        // Array by array: a chain of iterators over the four costs more than the 25 additions.
+        fn add_to<T: Real, const N: usize>(a: &mut [T; N], b: &[T; N]) {
+            for (a, b) in a.iter_mut().zip(b) {
+                *a += *b;
+            }
+        }
+        add_to(&mut self.c, &other.c);
+        add_to(&mut self.cs, &other.cs);
+        add_to(&mut self.u, &other.u);
+        add_to(&mut self.q, &other.q);
+        self.doubled_area += other.doubled_area;
+    }
+
+    /// The integrals of one triangle with corners `x` (relative to `O`).
+    fn of_triangle(x: &[Vector3<T>; 3]) -> Self {
+        let c = (x[1] - x[0]).cross(&(x[2] - x[0]));
+        let s = x[0] + x[1] + x[2];
+        let u = s.cross(&c);
+        let mut q = u * s.transpose();
+        for xi in x {
+            q += xi.cross(&c) * xi.transpose();
+        }
+        let cs = c * s.transpose();
+        Self {
+            c: [c.x, c.y, c.z],
+            cs: core::array::from_fn(|i| cs[(i / 3, i % 3)]),
+            u: [u.x, u.y, u.z],
+            q: core::array::from_fn(|i| q[(i / 3, i % 3)]),
+            doubled_area: c.norm(),
+        }
+    }
+
+    /// The pressure sums `(S_F, S_τ about O)` for heights `h₀ + k · x`.
+    fn sums(&self, k: &Vector3<T>, h0: T) -> (Vector3<T>, Vector3<T>) {
+        let m = |a: &[T; 9]| nalgebra::Matrix3::from_row_slice(a);
+        let force = Vector3::from(self.c) * (T::lit(-3.0) * h0) - m(&self.cs) * k;
+        let torque = Vector3::from(self.u) * (T::lit(-4.0) * h0) - m(&self.q) * k;
+        (force, torque)
+    }
 }
 
 impl<T: Real> TriangleBlock<T> {
     /// A block of zero-area triangles at vertex 0.
     pub fn empty() -> Self {
         let zero = [T::zero(); LANES];
-        Self { corners: [zero; 9], area_vectors: [zero; 4], vertices: [[0; LANES]; 3], triangles: [0; LANES] }
+        Self {
+            corners: [zero; 9],
+            area_vectors: [zero; 4],
+            vertices: [[0; LANES]; 3],
+            triangles: [0; LANES],
+            bounds: [T::zero(); 6],
+            integrals: BlockIntegrals::zero(),
+        }
     }
 }
 
@@ -123,6 +209,32 @@ pub(crate) fn fill_blocks<T: Real>(
         swap_lanes(blocks, 0, end);
         sift_down(blocks, 0, end);
     }
+    finish_blocks(blocks, n);
+}
+
+/// Each block's box and integrals, over its first `min(8, n − 8b)` lanes.
+fn finish_blocks<T: Real>(blocks: &mut [TriangleBlock<T>], n: usize) {
+    for (b, block) in blocks.iter_mut().enumerate() {
+        let lanes = LANES.min(n.saturating_sub(b * LANES));
+        let (mut lo, mut hi) = (
+            Vector3::repeat(T::max_value().unwrap_or(T::zero())),
+            Vector3::repeat(T::min_value().unwrap_or(T::zero())),
+        );
+        let mut integrals = BlockIntegrals::zero();
+        for l in 0..lanes {
+            let c = &block.corners;
+            let x = [0, 1, 2].map(|k| Vector3::new(c[3 * k][l], c[3 * k + 1][l], c[3 * k + 2][l]));
+            for xi in &x {
+                lo = lo.inf(xi);
+                hi = hi.sup(xi);
+            }
+            integrals.add(&BlockIntegrals::of_triangle(&x));
+        }
+        let half = T::lit(0.5);
+        let (center, extent) = ((lo + hi) * half, (hi - lo) * half);
+        block.bounds = [center.x, center.y, center.z, extent.x, extent.y, extent.z];
+        block.integrals = integrals;
+    }
 }
 
 /// [`fill_blocks`] with a list of keys: the same blocks, sorted once (`OwnedHull`).
@@ -148,6 +260,7 @@ pub(crate) fn fill_blocks_sorted<T: Real>(
         let t = t as usize;
         write_lane(&mut blocks[p / LANES], p % LANES, vertices, origin, &triangles[t], t);
     }
+    finish_blocks(blocks, triangles.len());
 }
 
 /// The bounding box of the vertices relative to `origin`, in f64.
@@ -274,7 +387,6 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     visitor: &mut V,
 ) -> LaneTotals<T> {
     let zero = T::zero();
-    let three = T::lit(3.0);
     let triangle_count = hull.triangles().len();
     // S_F (x, y, z), S_τ (x, y, z) about O and Σ |c| of the triangles submerged whole, by lane.
     let mut whole_sums = [[zero; LANES]; 7];
@@ -283,7 +395,33 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     let mut cut_lanes = SubmergedLanes::new();
     let mut cut_entries = [LaneEntry::EMPTY; LANES];
     let mut waterline_length = zero;
+    // The blocks under water as a whole, in still water: their integrals (applied once at
+    // the end), no pass over their lanes.
+    let mut whole_blocks = BlockIntegrals::zero();
     for (b, block) in blocks.iter().enumerate() {
+        let first = b * LANES;
+        let lanes_here = LANES.min(triangle_count - first);
+        if let HeightSource::Linear { k, h0 } = heights {
+            // The heights over the block's box lie within h_c ± r; the margin keeps a block
+            // whose corners are within rounding of the surface on the exact lane path.
+            let [cx, cy, cz, ex, ey, ez] = block.bounds;
+            let hc = h0 + k.x * cx + k.y * cy + k.z * cz;
+            let r = k.x.abs() * ex + k.y.abs() * ey + k.z.abs() * ez;
+            let margin = (hc.abs() + r) * T::default_epsilon() * T::lit(16.0);
+            if hc + r < -margin {
+                whole_blocks.add(&block.integrals);
+                if V::SUMS_PIECES {
+                    hand_over_whole(block, lanes_here, &[true; LANES], offset, &mut whole_lanes, visitor);
+                }
+                continue;
+            }
+            if hc - r > margin {
+                if V::VISITS_DRY {
+                    hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                }
+                continue;
+            }
+        }
         let mut h = [[zero; LANES]; 3];
         match heights {
             HeightSource::Linear { k, h0 } => linear_heights(&block.corners, &k, h0, &mut h),
@@ -298,39 +436,14 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             }
         }
         let crossed = sum_whole(&block.corners, &block.area_vectors, &h, &mut whole_sums);
-        let first = b * LANES;
-        let lanes_here = LANES.min(triangle_count - first);
+        let [h1, h2, h3] = &h;
         if V::SUMS_PIECES {
-            let mut whole = [false; LANES];
-            let mut entries = [LaneEntry::EMPTY; LANES];
-            let mut live = None;
-            for l in 0..lanes_here {
-                if h[0][l] < zero && h[1][l] < zero && h[2][l] < zero {
-                    whole[l] = true;
-                    let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
-                    entries[l] = LaneEntry { triangle: block.triangles[l] as usize, vertices, kind: LaneKind::Whole };
-                    live = live.or(Some(l));
-                }
-            }
-            if let Some(live) = live {
-                whole_lanes.set_whole(&block.corners, &block.area_vectors, offset, &whole, live);
-                visitor.submerged_batch(&whole_lanes, &entries, LANES);
-            }
+            let whole: [bool; LANES] = core::array::from_fn(|l| h1[l] < zero && h2[l] < zero && h3[l] < zero);
+            hand_over_whole(block, lanes_here, &whole, offset, &mut whole_lanes, visitor);
         }
         if V::VISITS_DRY {
-            let [h1, h2, h3] = &h;
-            for l in 0..lanes_here {
-                if h1[l] >= zero && h2[l] >= zero && h3[l] >= zero {
-                    let c = [block.area_vectors[0][l], block.area_vectors[1][l], block.area_vectors[2][l]];
-                    let sum = |axis: usize| {
-                        block.corners[axis][l]
-                            + block.corners[3 + axis][l]
-                            + block.corners[6 + axis][l]
-                            + offset[axis] * three
-                    };
-                    visitor.dry_lane(block.triangles[l] as usize, c, [sum(0), sum(1), sum(2)]);
-                }
-            }
+            let dry: [bool; LANES] = core::array::from_fn(|l| h1[l] >= zero && h2[l] >= zero && h3[l] >= zero);
+            hand_over_dry(block, lanes_here, &dry, offset, visitor);
         }
         if crossed.iter().fold(0, |a, &c| a | c) == 0 {
             continue;
@@ -371,14 +484,67 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     let (cut, cut_area) = cut_lanes.totals();
     let sum = sum_lanes::<T>;
     let [fx, fy, fz, tx, ty, tz, doubled_area] = &whole_sums;
-    let force = Vector3::new(sum(fx), sum(fy), sum(fz));
-    let torque_about_origin = Vector3::new(sum(tx), sum(ty), sum(tz));
+    let (mut force, mut torque_about_origin) =
+        (Vector3::new(sum(fx), sum(fy), sum(fz)), Vector3::new(sum(tx), sum(ty), sum(tz)));
+    if let HeightSource::Linear { k, h0 } = heights {
+        let (f, t) = whole_blocks.sums(&k, h0);
+        force += f;
+        torque_about_origin += t;
+    }
     // About G instead of O: τ_G = τ_O + (O − G) × F, with F ∝ S_F / 6 and τ ∝ S_τ / 24.
     let torque = torque_about_origin + offset.cross(&force) * T::lit(4.0);
     LaneTotals {
         pressure: PressureSums::from_parts(force, torque).merged(&cut),
-        doubled_area: sum(doubled_area) + cut_area,
+        doubled_area: sum(doubled_area) + whole_blocks.doubled_area + cut_area,
         waterline_length,
+    }
+}
+
+/// Hands the block's lanes `whole[l]` (of the first `lanes`), triangles submerged whole, to
+/// the visitor as one batch, corners relative to the centre of mass.
+#[inline(always)]
+fn hand_over_whole<T: Real, V: PassVisitor<T>>(
+    block: &TriangleBlock<T>,
+    lanes: usize,
+    whole: &[bool; LANES],
+    offset: &Vector3<T>,
+    batch: &mut SubmergedLanes<T>,
+    visitor: &mut V,
+) {
+    let mut whole = *whole;
+    let mut entries = [LaneEntry::EMPTY; LANES];
+    let mut live = None;
+    for l in 0..LANES {
+        whole[l] &= l < lanes;
+        if whole[l] {
+            let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
+            entries[l] = LaneEntry { triangle: block.triangles[l] as usize, vertices, kind: LaneKind::Whole };
+            live = live.or(Some(l));
+        }
+    }
+    if let Some(live) = live {
+        batch.set_whole(&block.corners, &block.area_vectors, offset, &whole, live);
+        visitor.submerged_batch(batch, &entries, LANES);
+    }
+}
+
+/// Hands the block's dry lanes `dry[l]` (of the first `lanes`) to the visitor, with their
+/// stored area vectors and corner sums relative to the centre of mass.
+#[inline(always)]
+fn hand_over_dry<T: Real, V: PassVisitor<T>>(
+    block: &TriangleBlock<T>,
+    lanes: usize,
+    dry: &[bool; LANES],
+    offset: &Vector3<T>,
+    visitor: &mut V,
+) {
+    let three = T::lit(3.0);
+    for l in (0..lanes).filter(|&l| dry[l]) {
+        let c = [block.area_vectors[0][l], block.area_vectors[1][l], block.area_vectors[2][l]];
+        let sum = |axis: usize| {
+            block.corners[axis][l] + block.corners[3 + axis][l] + block.corners[6 + axis][l] + offset[axis] * three
+        };
+        visitor.dry_lane(block.triangles[l] as usize, c, [sum(0), sum(1), sum(2)]);
     }
 }
 
@@ -455,6 +621,47 @@ pub(crate) fn check_storage<T>(storage: &[TriangleBlock<T>], triangle_count: usi
 #[cfg(all(test, feature = "alloc"))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn block_integrals_give_the_lane_sums_of_a_block_under_water() {
+        // Eight random triangles, heights h₀ + k·x all negative: the linear forms give what
+        // the lanes sum, to rounding.
+        let mut block = TriangleBlock::<f64>::empty();
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let vertices: alloc::vec::Vec<Point3<f64>> = (0..24).map(|_| Point3::new(next(), next(), next())).collect();
+        for l in 0..LANES {
+            let tri = [3 * l as u32, 3 * l as u32 + 1, 3 * l as u32 + 2];
+            write_lane(&mut block, l, &vertices, &Point3::origin(), &tri, l);
+        }
+        let mut blocks = [block];
+        finish_blocks(&mut blocks, LANES);
+        let k = Vector3::new(0.3, 0.9, -0.2).normalize();
+        let h0 = -3.0;
+        let mut h = [[0.0; LANES]; 3];
+        linear_heights(&blocks[0].corners, &k, h0, &mut h);
+        assert!(h.iter().flatten().all(|&h| h < 0.0));
+        let mut lanes = [[0.0; LANES]; 7];
+        let crossed = sum_whole(&blocks[0].corners, &blocks[0].area_vectors, &h, &mut lanes);
+        assert_eq!(crossed, [0; LANES]);
+        let sum = |a: &[f64; LANES]| a.iter().sum::<f64>();
+        let (force, torque) = blocks[0].integrals.sums(&k, h0);
+        let (f_lanes, t_lanes) = (
+            Vector3::new(sum(&lanes[0]), sum(&lanes[1]), sum(&lanes[2])),
+            Vector3::new(sum(&lanes[3]), sum(&lanes[4]), sum(&lanes[5])),
+        );
+        assert!((force - f_lanes).norm() < 1e-12 * f_lanes.norm(), "{force} vs {f_lanes}");
+        assert!((torque - t_lanes).norm() < 1e-12 * t_lanes.norm(), "{torque} vs {t_lanes}");
+        assert!((blocks[0].integrals.doubled_area - sum(&lanes[6])).abs() < 1e-12 * sum(&lanes[6]));
+        // The box holds every corner.
+        let [cx, cy, cz, ex, ey, ez] = blocks[0].bounds;
+        for v in &vertices {
+            assert!((v.x - cx).abs() <= ex && (v.y - cy).abs() <= ey && (v.z - cz).abs() <= ez);
+        }
+    }
 
     #[test]
     fn bits_spread_three_apart() {
