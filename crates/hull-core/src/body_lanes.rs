@@ -50,6 +50,11 @@ use crate::step::PassVisitor;
 /// keeps its triangle's index in the mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleBlock<T> {
+    /// The box around the block's corners: centre (x, y, z) and half extents, m.
+    pub(crate) bounds: [T; 6],
+    /// The block's pressure integrals as linear forms of the still-water heights (see
+    /// [`BlockIntegrals`]).
+    pub(crate) integrals: BlockIntegrals<T>,
     /// Corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]` relative to `O`, m.
     pub(crate) corners: [[T; LANES]; 9],
     /// Doubled area vectors `c = (b − a) × (c − a)` (x, y, z), m², and their norms `|c|`.
@@ -58,11 +63,6 @@ pub struct TriangleBlock<T> {
     pub(crate) vertices: [[u32; LANES]; 3],
     /// Each lane's triangle index in the mesh (its slamming history, its pieces' source).
     pub(crate) triangles: [u32; LANES],
-    /// The box around the block's corners: centre (x, y, z) and half extents, m.
-    pub(crate) bounds: [T; 6],
-    /// The block's pressure integrals as linear forms of the still-water heights (see
-    /// [`BlockIntegrals`]).
-    pub(crate) integrals: BlockIntegrals<T>,
 }
 
 /// The pressure sums of a block submerged whole, as linear forms in the heights' constants.
