@@ -116,8 +116,8 @@ impl<'a, T: Real> Hull<'a, T> {
     /// The hull with its triangle blocks, which the step without pieces
     /// ([`compute_hydrostatics_without_pieces`](crate::step::compute_hydrostatics_without_pieces))
     /// reads: `storage` (at least [`Hull::block_count`] long) is filled from the mesh here
-    /// and borrowed from then on, so it always describes this mesh. 68 bytes per triangle in
-    /// `f32`, 120 in `f64`; allocates nothing; sorts the triangles into Z-order in place (a
+    /// and borrowed from then on, so it always describes this mesh. 84 bytes per triangle in
+    /// `f32`, 151 in `f64`; allocates nothing; sorts the triangles into Z-order in place (a
     /// heapsort: about 1 s for 330k triangles on the project's machine, where
     /// [`OwnedHull::new`], which may allocate a key list, takes 50 ms; the blocks are the
     /// same).

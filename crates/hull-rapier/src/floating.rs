@@ -119,10 +119,12 @@ pub struct FloatingBody {
     pub params: Option<HydrodynamicParams<f32>>,
     /// Whether the updates write the submerged triangles and waterline segments
     /// ([`HullPart::submerged`], [`FloatingBody::submerged_triangles_ws`], the recorder's
-    /// wetted surface and draft). On by default. Off, the updates use the solver's step
-    /// without pieces (`compute_forces_without_pieces`: the same forces to rounding, about
-    /// 1.3× faster) and those are empty; the forces, wetted area and waterline length are
-    /// still there.
+    /// wetted surface, draft and triangle count). On by default. Off, the updates use the
+    /// solver's steps without pieces (`compute_forces_without_pieces`: the same forces to
+    /// rounding) and those are empty; the forces, wetted area and waterline length are
+    /// still there. It pays for bodies with the hydrostatics and damping only (about 1.5×
+    /// for 1.5k-triangle boats in still water); with every hydrodynamic term on it costs
+    /// about the same (BENCHMARKS.md).
     pub keep_pieces: bool,
     applied: Wrench<f32>,
     forces: BodyForces,
