@@ -17,6 +17,11 @@
 //!   `S_F,w = R S_F`, `S_τ,w = R (S_τ + 4 (O − G) × S_F)` (moving the torque from the
 //!   blocks' origin `O` to the centre of mass; `4 S_F` because `F = −ρg S_F / 6` and
 //!   `τ = −ρg S_τ / 24`).
+//! - Better still, the sums of a triangle submerged whole are linear in `h₀` and `k`
+//!   (`BlockIntegrals`), so a block's sums are stored with it; a block whose box lies under
+//!   water (its heights are within `h₀ + k · centre ± Σ |kᵢ| halfᵢ`) adds them, 25 numbers,
+//!   and a block whose box lies above is skipped. Only the blocks the surface crosses go
+//!   through the lanes.
 //! - The few triangles the surface crosses are cut as in the full step ([`cut_triangle`]),
 //!   in the body frame relative to the centre of mass, and their pieces summed in lanes.
 //! - With the hydrodynamic terms ([`compute_forces_without_pieces`](crate::compute_forces_without_pieces)),
