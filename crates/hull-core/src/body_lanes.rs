@@ -533,8 +533,7 @@ fn hand_over_whole<T: Real, V: PassVisitor<T>>(
     }
 }
 
-/// Hands the block's dry lanes `dry[l]` (of the first `lanes`) to the visitor, with their
-/// stored area vectors and corner sums relative to the centre of mass.
+/// Hands the block's dry lanes `dry[l]` (of the first `lanes`) to the visitor.
 #[inline(always)]
 fn hand_over_dry<T: Real, V: PassVisitor<T>>(
     block: &TriangleBlock<T>,
@@ -543,14 +542,13 @@ fn hand_over_dry<T: Real, V: PassVisitor<T>>(
     offset: &Vector3<T>,
     visitor: &mut V,
 ) {
-    let three = T::lit(3.0);
-    for l in (0..lanes).filter(|&l| dry[l]) {
-        let c = [block.area_vectors[0][l], block.area_vectors[1][l], block.area_vectors[2][l]];
-        let sum = |axis: usize| {
-            block.corners[axis][l] + block.corners[3 + axis][l] + block.corners[6 + axis][l] + offset[axis] * three
-        };
-        visitor.dry_lane(block.triangles[l] as usize, c, [sum(0), sum(1), sum(2)]);
+    let mut mask = [T::zero(); LANES];
+    for (l, m) in mask.iter_mut().enumerate().take(lanes) {
+        if dry[l] {
+            *m = T::one();
+        }
     }
+    visitor.dry_lanes(&block.triangles, &block.area_vectors, &block.corners, offset, &mask);
 }
 
 /// Sums a batch of cut pieces and hands it to the visitor.

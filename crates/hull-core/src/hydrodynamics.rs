@@ -499,6 +499,34 @@ fn interpolate<T: Real>(
     }
 }
 
+/// The air's `Σ w` and `Σ w s / 3` over the lanes with `dry[l] = 1`, `w = max(c·ŵ, 0) / 2`
+/// and `s` the sum of the corners (relative to the blocks' origin).
+///
+/// Not inlined: inside the block pass the compiler keeps the loop scalar.
+#[inline(never)]
+fn dry_air_lanes<T: Real>(
+    area_vectors: &[[T; LANES]; 4],
+    corners: &[[T; LANES]; 9],
+    dry: &[T; LANES],
+    w: &Vector3<T>,
+) -> (T, [T; 3]) {
+    let zero = T::zero();
+    let (half, third) = (T::lit(0.5), T::lit(1.0 / 3.0));
+    let [cx, cy, cz, _] = area_vectors;
+    let [ax, ay, az, bx, by, bz, qx, qy, qz] = corners;
+    let (mut weight, mut arm_x, mut arm_y, mut arm_z) = ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
+    for l in 0..LANES {
+        let facing = (cx[l] * w.x + cy[l] * w.y + cz[l] * w.z) * half * dry[l];
+        let wl = if facing > zero { facing } else { zero };
+        let at = wl * third;
+        weight[l] = wl;
+        arm_x[l] = (ax[l] + bx[l] + qx[l]) * at;
+        arm_y[l] = (ay[l] + by[l] + qy[l]) * at;
+        arm_z[l] = (az[l] + bz[l] + qz[l]) * at;
+    }
+    (sum_lanes(&weight), [sum_lanes(&arm_x), sum_lanes(&arm_y), sum_lanes(&arm_z)])
+}
+
 /// Adds force `f` acting at `at` to lane `l` of `sums`.
 #[inline(always)]
 fn add_wrench_lane<T: Real>(sums: &mut [[T; LANES]; 6], l: usize, at: [T; 3], f: [T; 3]) {
@@ -838,16 +866,30 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// [`Self::dry_triangle`] with the triangle's doubled area vector `c` and corner sum
-    /// `a + b + c` (relative to G) already known, as the body-frame blocks store them.
+    /// [`Self::dry_triangle`] for the lanes of a body-frame block where `dry[l]` is one
+    /// (zero elsewhere), from their doubled area vectors `c` and corners relative to the
+    /// blocks' origin, `offset` from G to that origin.
     #[inline(always)]
-    pub(crate) fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]) {
+    pub(crate) fn dry_lanes(
+        &mut self,
+        triangles: &[u32; LANES],
+        area_vectors: &[[T; LANES]; 4],
+        corners: &[[T; LANES]; 9],
+        offset: &Vector3<T>,
+        dry: &[T; LANES],
+    ) {
         if self.params.slamming.is_some() {
-            self.previous_flux[t] = T::zero();
+            for (t, d) in triangles.iter().zip(dry) {
+                if *d != T::zero() {
+                    self.previous_flux[*t as usize] = T::zero();
+                }
+            }
         }
-        if self.wind.is_some() {
-            self.dry_air(doubled_area, corner_sum);
-        }
+        let Some(wind) = &self.wind else { return };
+        let (weight, arm) = dry_air_lanes(area_vectors, corners, dry, &wind.direction);
+        // Σ w (s/3 + offset) with s the corners' sum relative to the origin.
+        self.air_weight += weight;
+        self.air_arm += Vector3::from(arm) + offset * weight;
     }
 
     /// The air on a dry triangle: weight `(c·ŵ)/2` where it faces the wind, at the centroid

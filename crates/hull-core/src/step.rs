@@ -215,8 +215,17 @@ pub(crate) trait PassVisitor<T: Real> {
     fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize);
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
-    /// The same, with its doubled area vector and corner sum known (relative to G).
-    fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]);
+    /// The lanes of a body-frame block with `dry[l] = 1` (mesh indices `triangles`), from
+    /// their doubled area vectors and corners (relative to the blocks' origin, `offset`
+    /// from G).
+    fn dry_lanes(
+        &mut self,
+        triangles: &[u32; LANES],
+        area_vectors: &[[T; LANES]; 4],
+        corners: &[[T; LANES]; 9],
+        offset: &Vector3<T>,
+        dry: &[T; LANES],
+    );
 }
 
 impl<T: Real> PassVisitor<T> for () {
@@ -227,7 +236,15 @@ impl<T: Real> PassVisitor<T> for () {
     #[inline(always)]
     fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
     #[inline(always)]
-    fn dry_lane(&mut self, _: usize, _: [T; 3], _: [T; 3]) {}
+    fn dry_lanes(
+        &mut self,
+        _: &[u32; LANES],
+        _: &[[T; LANES]; 4],
+        _: &[[T; LANES]; 9],
+        _: &Vector3<T>,
+        _: &[T; LANES],
+    ) {
+    }
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
@@ -243,8 +260,15 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         HydrodynamicPass::dry_triangle(self, t, indices);
     }
     #[inline(always)]
-    fn dry_lane(&mut self, t: usize, doubled_area: [T; 3], corner_sum: [T; 3]) {
-        HydrodynamicPass::dry_lane(self, t, doubled_area, corner_sum);
+    fn dry_lanes(
+        &mut self,
+        triangles: &[u32; LANES],
+        area_vectors: &[[T; LANES]; 4],
+        corners: &[[T; LANES]; 9],
+        offset: &Vector3<T>,
+        dry: &[T; LANES],
+    ) {
+        HydrodynamicPass::dry_lanes(self, triangles, area_vectors, corners, offset, dry);
     }
 }
 
