@@ -377,11 +377,12 @@ pub(crate) struct LaneTotals<T: Real> {
     pub(crate) waterline_length: T,
 }
 
-/// The pass: for each block, the three corner heights, the pressure sums of the triangles
-/// submerged whole (in lanes, masked), a cut of the others that touch the water, and, for a
-/// visitor that takes them (the hydrodynamic terms), the whole triangles as one batch, the
-/// cut pieces in batches of [`LANES`] and the dry triangles one by one, all in the body
-/// frame relative to the centre of mass.
+/// The pass: for each block, in still water first its box (a block under water as a whole
+/// adds its [`BlockIntegrals`], a dry one nothing); otherwise the three corner heights, the
+/// pressure sums of the triangles submerged whole (in lanes, masked) and a cut of the others
+/// that touch the water. A visitor that takes them (the hydrodynamic terms) gets the whole
+/// triangles of each block as one batch, the cut pieces in batches of [`LANES`] and the dry
+/// triangles of each block at once, all in the body frame relative to the centre of mass.
 ///
 /// `offset = O − G` (body frame), from the centre of mass to the blocks' origin.
 pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
