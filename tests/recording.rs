@@ -243,6 +243,39 @@ fn a_run_stopped_by_an_error_leaves_a_readable_file() {
 }
 
 #[test]
+fn a_body_without_pieces_records_its_draft_from_the_vertices() {
+    // The scene settled in still water, with the pieces and without: no wetted triangles
+    // without, but the same draft (the deepest vertex is the pieces' deepest corner; the
+    // pieces are the last update's, a step before the recorded pose, which at rest is the
+    // same pose to 0.1 mm after 15 s).
+    let last_stats = |keep_pieces: bool| {
+        let (mut world, mut floating, _) = scene();
+        let bodies: Vec<_> = floating.iter().map(|(h, _)| h).collect();
+        for &h in &bodies {
+            floating.get_mut(h).unwrap().keep_pieces = keep_pieces;
+        }
+        let water = hull_core::water::FlatWater::new(0.0f32);
+        let mut recorder = Recorder::new(Cursor::new(Vec::new()), RecordOptions::default()).unwrap();
+        recorder.set_name(bodies[0], "wigley");
+        let dt = f64::from(world.integration_parameters.dt);
+        for k in 0..900 {
+            floating.update_world(&mut world, &water);
+            world.step();
+            if k == 899 {
+                recorder.record((k + 1) as f64 * dt, &world.bodies, &floating, &water).unwrap();
+            }
+        }
+        let all = messages(&recorder.finish().unwrap().into_inner());
+        all.into_iter().find(|(t, ..)| t == "/stats/wigley").unwrap().3
+    };
+    let (a, b) = (last_stats(true), last_stats(false));
+    let (da, db) = (a["draft"].as_f64().unwrap(), b["draft"].as_f64().unwrap());
+    assert!(da > 0.05 && (da - db).abs() < 5e-4, "draft {da} with pieces, {db} without");
+    assert!(a["submerged_triangles"].as_u64().unwrap() > 0);
+    assert_eq!(b["submerged_triangles"].as_u64(), Some(0));
+}
+
+#[test]
 fn bad_options_are_named() {
     let bad = |options: RecordOptions| Recorder::new(Cursor::new(Vec::new()), options).unwrap_err().to_string();
     assert!(bad(RecordOptions { every: 0, ..RecordOptions::default() }).contains("`every`"));

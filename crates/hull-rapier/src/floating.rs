@@ -119,7 +119,8 @@ pub struct FloatingBody {
     pub params: Option<HydrodynamicParams<f32>>,
     /// Whether the updates write the submerged triangles and waterline segments
     /// ([`HullPart::submerged`], [`FloatingBody::submerged_triangles_ws`], the recorder's
-    /// wetted surface, draft and triangle count). On by default. Off, the updates use the
+    /// wetted surface and triangle count; its draft then comes from the vertices). On by
+    /// default. Off, the updates use the
     /// solver's steps without pieces (`compute_forces_without_pieces`: the same forces to
     /// rounding) and those are empty; the forces, wetted area and waterline length are
     /// still there. It pays for bodies with the hydrostatics and damping only (about 1.5×

@@ -334,7 +334,8 @@ impl<W: Write + Seek> Recorder<W> {
                     surfaces.rewind(mark);
                 }
             }
-            stats.push((stats_channel, stats_json(&stamp, time, &name, &pose, &velocity, body)));
+            let draft = draft(body, &pose, water, time as f32);
+            stats.push((stats_channel, stats_json(&stamp, time, &name, &pose, &velocity, draft, body)));
         }
         self.write_raw(self.wetted, nanos, wetted.finish().as_bytes())?;
         self.write_raw(self.forces, nanos, arrows.finish().as_bytes())?;
@@ -754,17 +755,34 @@ fn breakdown_json(b: &ForceBreakdown<f32>) -> Value {
     Value::Object(b.kinds().iter().map(|(kind, w)| ((*kind).to_string(), wrench_json(w))).collect())
 }
 
+/// The deepest point of the body below the water, m (zero when dry): the deepest corner of
+/// the last update's pieces, or, for a body that keeps none (`keep_pieces` off), the deepest
+/// hull vertex below the surface, which is the same point.
+fn draft<S: WaterSurface<f32> + ?Sized>(body: &FloatingBody, pose: &Isometry3<f32>, water: &S, time: f32) -> f32 {
+    if body.keep_pieces {
+        return body.parts().iter().flat_map(|p| p.submerged()).flat_map(|t| t.depths).fold(0.0f32, f32::max);
+    }
+    let vertices = body.parts().iter().flat_map(|p| p.mesh().vertices());
+    vertices.fold(0.0f32, |deepest, v| {
+        let p = pose * v;
+        // A vertex the water cannot answer for (outside a height field) is left out, as the
+        // update would have skipped the body.
+        water.elevation(p.x, p.z, time).map_or(deepest, |eta| deepest.max(eta - p.y))
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
 fn stats_json(
     stamp: &Value,
     time: f64,
     name: &str,
     pose: &Isometry3<f32>,
     velocity: &Vector3<f32>,
+    draft: f32,
     body: &FloatingBody,
 ) -> Value {
     let forces = body.forces();
     let (yaw, pitch, roll) = yaw_pitch_roll(&pose.rotation);
-    let draft = body.parts().iter().flat_map(|p| p.submerged()).flat_map(|t| t.depths).fold(0.0f32, f32::max);
     let submerged: usize = body.parts().iter().map(|p| p.submerged().len()).sum();
     let status = match body.status() {
         Ok(()) => "ok".to_string(),
@@ -979,7 +997,10 @@ mod schema {
                 ("wetted_area", described("number", "m²")),
                 ("hull_area", described("number", "m²")),
                 ("waterline_length", described("number", "m")),
-                ("submerged_triangles", json!({ "type": "integer", "minimum": 0 })),
+                (
+                    "submerged_triangles",
+                    json!({ "type": "integer", "minimum": 0, "description": "submerged pieces of the last update; 0 for a body that keeps no pieces (FloatingBody::keep_pieces off)" }),
+                ),
                 ("submerged_area_ratio", described("number", "wetted / hull area of the first hull")),
                 ("force", vector3()),
                 ("torque", vector3()),
