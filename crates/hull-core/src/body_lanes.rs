@@ -41,7 +41,7 @@ use crate::clip::{SubmergedTriangle, TriangleCut, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
 use crate::hydrostatics::{LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, sum_lanes};
-use crate::step::PassVisitor;
+use crate::step::{PassVisitor, flush};
 
 /// Eight hull triangles in the body frame, relative to the hull's centroid `O`, one
 /// array per coordinate: the layout the step without pieces reads as vector code. Built once
@@ -550,14 +550,6 @@ fn hand_over_dry<T: Real, V: PassVisitor<T>>(
         }
     }
     visitor.dry_lanes(&block.triangles, &block.area_vectors, &block.corners, offset, &mask);
-}
-
-/// Sums a batch of cut pieces and hands it to the visitor.
-#[inline(always)]
-fn flush<T: Real, V: PassVisitor<T>>(lanes: &mut SubmergedLanes<T>, entries: &[LaneEntry; LANES], visitor: &mut V) {
-    let count = lanes.len;
-    lanes.sum_batch();
-    visitor.submerged_batch(lanes, entries, count);
 }
 
 /// Corner heights `h = h₀ + k · v` of a block in still water.

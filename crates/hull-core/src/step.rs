@@ -389,7 +389,11 @@ impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
 
 /// Sums the gathered pieces and hands them to the visitor.
 #[inline(always)]
-fn flush<T: Real, V: PassVisitor<T>>(lanes: &mut SubmergedLanes<T>, entries: &[LaneEntry; LANES], visitor: &mut V) {
+pub(crate) fn flush<T: Real, V: PassVisitor<T>>(
+    lanes: &mut SubmergedLanes<T>,
+    entries: &[LaneEntry; LANES],
+    visitor: &mut V,
+) {
     let count = lanes.len;
     lanes.sum_batch();
     visitor.submerged_batch(lanes, entries, count);
@@ -596,26 +600,16 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
     params: &HydrodynamicParams<T>,
     buffers: &mut StepBuffers<'_, T>,
 ) -> Result<WaterForces<T>, StepError> {
-    fluid.validate()?;
-    params.validate()?;
-    if !motion.is_valid() {
-        return Err(StepError::NonFiniteMotion);
-    }
-    if !(dt.is_finite() && dt > T::zero()) {
-        return Err(StepError::InvalidTimeStep);
-    }
+    check_force_inputs(hull, motion, dt, fluid, params, buffers.previous_flux.len())?;
     let n = hull.vertices().len();
-    if params.slamming.is_some() {
-        check_len(BufferKind::PreviousFlux, buffers.previous_flux.len(), hull.triangles().len())?;
-    }
     if params.needs_pass() {
         check_len(BufferKind::PointsRelative, buffers.points_rel.len(), n)?;
     }
     let frame = BodyFrame::new(hull, pose)?;
     let StepBuffers { points_ws, points_rel, heights, water_velocities, previous_flux, .. } = buffers;
     // The water's velocity per vertex needs the vertices' world points and heights.
-    let velocity_per_vertex =
-        params.needs_pass() && params.needs_water_velocity() && water.uniform_velocity().is_none();
+    let uniform_velocity = water.uniform_velocity();
+    let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
     let heights = frame.heights(hull, pose, water, time, velocity_per_vertex, points_ws, heights)?;
     let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
     let mut breakdown = ForceBreakdown::zero();
@@ -625,7 +619,7 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
         for (v, rel) in hull.vertices().iter().zip(points_rel.iter_mut()) {
             *rel = v - pose.center_of_mass;
         }
-        let water_velocity = match (water.uniform_velocity(), &heights) {
+        let water_velocity = match (uniform_velocity, &heights) {
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
             (None, HeightSource::PerVertex(per_vertex)) if velocity_per_vertex => {
                 check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
@@ -665,21 +659,14 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
             to_body * relative_velocity,
         );
         let sums = body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut pass);
-        let [viscous, pressure_drag, suction, slamming, air] = pass.finish(fluid.density, relative_velocity.norm());
-        let world = |w: Wrench<T>| frame.to_world((w.force, w.torque));
-        (breakdown.viscous, breakdown.pressure_drag, breakdown.suction, breakdown.slamming, breakdown.air) =
-            (world(viscous), world(pressure_drag), world(suction), world(slamming), world(air));
+        let terms = pass.finish(fluid.density, relative_velocity.norm());
+        set_pass_terms(&mut breakdown, terms.map(|w| frame.to_world((w.force, w.torque))));
         sums
     } else {
         body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut ())
     };
     breakdown.hydrostatic = frame.to_world(sums.pressure.wrench(fluid.specific_weight()));
-    if let Some(damping) = &params.damping {
-        let hull_area = hull.properties().area;
-        let ratio =
-            if hull_area > T::zero() { (sums.doubled_area * T::lit(0.5) / hull_area).min(T::one()) } else { T::zero() };
-        breakdown.damping = damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity);
-    }
+    breakdown.damping = hull_damping(hull, params, sums.doubled_area, relative_velocity, motion);
     finish(hull, frame.com_ws, &frame.totals(&sums), breakdown)
 }
 
@@ -705,17 +692,7 @@ pub fn compute_forces<T: Real, W: WaterSurface<T> + ?Sized>(
     params: &HydrodynamicParams<T>,
     buffers: &mut StepBuffers<'_, T>,
 ) -> Result<WaterForces<T>, StepError> {
-    fluid.validate()?;
-    params.validate()?;
-    if !motion.is_valid() {
-        return Err(StepError::NonFiniteMotion);
-    }
-    if !(dt.is_finite() && dt > T::zero()) {
-        return Err(StepError::InvalidTimeStep);
-    }
-    if params.slamming.is_some() {
-        check_len(BufferKind::PreviousFlux, buffers.previous_flux.len(), hull.triangles().len())?;
-    }
+    check_force_inputs(hull, motion, dt, fluid, params, buffers.previous_flux.len())?;
     let com_ws = prepare_vertices(hull, pose, water, time, buffers)?;
     let relative_velocity = motion.linear_velocity - water.velocity(&com_ws, time);
     let mut breakdown = ForceBreakdown::zero();
@@ -756,25 +733,59 @@ pub fn compute_forces<T: Real, W: WaterSurface<T> + ?Sized>(
             buffers.waterline,
             &mut pass,
         );
-        let [viscous, pressure_drag, suction, slamming, air] = pass.finish(fluid.density, relative_velocity.norm());
-        (breakdown.viscous, breakdown.pressure_drag, breakdown.suction, breakdown.slamming, breakdown.air) =
-            (viscous, pressure_drag, suction, slamming, air);
+        set_pass_terms(&mut breakdown, pass.finish(fluid.density, relative_velocity.norm()));
         totals
     } else {
         fused_pass(hull.triangles(), buffers.points_rel, buffers.heights, buffers.submerged, buffers.waterline, &mut ())
     };
     let (force, torque) = totals.pressure.wrench(fluid.specific_weight());
     breakdown.hydrostatic = Wrench { force, torque };
-    if let Some(damping) = &params.damping {
-        let hull_area = hull.properties().area;
-        let ratio = if hull_area > T::zero() {
-            (totals.doubled_area * T::lit(0.5) / hull_area).min(T::one())
-        } else {
-            T::zero()
-        };
-        breakdown.damping = damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity);
-    }
+    breakdown.damping = hull_damping(hull, params, totals.doubled_area, relative_velocity, motion);
     finish(hull, com_ws, &totals, breakdown)
+}
+
+/// The checks both force steps make before anything is written: the fluid, the
+/// coefficients, the motion, `dt`, and the slamming history's length.
+fn check_force_inputs<T: Real>(
+    hull: &Hull<'_, T>,
+    motion: &BodyMotion<T>,
+    dt: T,
+    fluid: &Fluid<T>,
+    params: &HydrodynamicParams<T>,
+    previous_flux_len: usize,
+) -> Result<(), StepError> {
+    fluid.validate()?;
+    params.validate()?;
+    if !motion.is_valid() {
+        return Err(StepError::NonFiniteMotion);
+    }
+    if !(dt.is_finite() && dt > T::zero()) {
+        return Err(StepError::InvalidTimeStep);
+    }
+    if params.slamming.is_some() {
+        check_len(BufferKind::PreviousFlux, previous_flux_len, hull.triangles().len())?;
+    }
+    Ok(())
+}
+
+/// The per-triangle terms' wrenches, in [`HydrodynamicPass::finish`]'s order, into `breakdown`.
+fn set_pass_terms<T: Real>(breakdown: &mut ForceBreakdown<T>, terms: [Wrench<T>; 5]) {
+    [breakdown.viscous, breakdown.pressure_drag, breakdown.suction, breakdown.slamming, breakdown.air] = terms;
+}
+
+/// Rigid-body damping with the submerged-area ratio `(Σ|c| / 2) / A_hull` (at most 1; zero
+/// for a hull of no area), zero when `params.damping` is off.
+fn hull_damping<T: Real>(
+    hull: &Hull<'_, T>,
+    params: &HydrodynamicParams<T>,
+    doubled_area: T,
+    relative_velocity: Vector3<T>,
+    motion: &BodyMotion<T>,
+) -> Wrench<T> {
+    let Some(damping) = &params.damping else { return Wrench::zero() };
+    let hull_area = hull.properties().area;
+    let ratio = if hull_area > T::zero() { (doubled_area * T::lit(0.5) / hull_area).min(T::one()) } else { T::zero() };
+    damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity)
 }
 
 /// The water's velocity at the vertices of the triangles with a vertex under water (the only
