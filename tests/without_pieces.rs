@@ -13,6 +13,20 @@ use hull_core::{
 };
 use hull_validation::Rng;
 
+/// Buffers with only the per-vertex points and heights, the ones the steps without pieces
+/// read in queried water.
+fn vertex_buffers<'a>(points_ws: &'a mut [Point3<f64>], heights: &'a mut [f64]) -> StepBuffers<'a, f64> {
+    StepBuffers {
+        points_ws,
+        points_rel: &mut [],
+        heights,
+        water_velocities: &mut [],
+        submerged: &mut [],
+        waterline: &mut [],
+        previous_flux: &mut [],
+    }
+}
+
 fn hulls() -> Vec<(&'static str, OwnedHull<f64>)> {
     vec![
         ("cube", shapes::cuboid(Vector3::new(0.5, 0.5, 0.5), 1).unwrap()),
@@ -167,28 +181,12 @@ fn deterministic_and_same_on_caller_storage() {
     let b = scratch.compute_hydrostatics_without_pieces(&owned.as_hull(), &pose, &water, 1.5, &fluid).unwrap();
     let n = owned.vertices().len();
     let (mut points, mut heights) = (vec![Point3::origin(); n], vec![0.0; n]);
-    let mut buffers = StepBuffers {
-        points_ws: &mut points,
-        points_rel: &mut [],
-        heights: &mut heights,
-        water_velocities: &mut [],
-        submerged: &mut [],
-        waterline: &mut [],
-        previous_flux: &mut [],
-    };
+    let mut buffers = vertex_buffers(&mut points, &mut heights);
     let c = compute_hydrostatics_without_pieces(&borrowed, &pose, &water, 1.5, &fluid, &mut buffers).unwrap();
     assert_eq!(a, b);
     assert_eq!(a, c);
     // In still water the buffers are not needed at all.
-    let mut empty = StepBuffers {
-        points_ws: &mut [],
-        points_rel: &mut [],
-        heights: &mut [],
-        water_velocities: &mut [],
-        submerged: &mut [],
-        waterline: &mut [],
-        previous_flux: &mut [],
-    };
+    let mut empty = vertex_buffers(&mut [], &mut []);
     let d =
         compute_hydrostatics_without_pieces(&borrowed, &pose, &FlatWater::new(0.0), 0.0, &fluid, &mut empty).unwrap();
     assert!(d.force.y > 0.0);
@@ -201,15 +199,7 @@ fn bad_input_is_a_typed_error() {
     let pose = BodyPose::new(Isometry3::translation(0.0, 0.2, 0.0), Point3::origin());
     let n = owned.vertices().len();
     let (mut points, mut heights) = (vec![Point3::origin(); n], vec![0.0; n]);
-    let mut buffers = StepBuffers {
-        points_ws: &mut points,
-        points_rel: &mut [],
-        heights: &mut heights,
-        water_velocities: &mut [],
-        submerged: &mut [],
-        waterline: &mut [],
-        previous_flux: &mut [],
-    };
+    let mut buffers = vertex_buffers(&mut points, &mut heights);
     // A hull without blocks.
     let bare = Hull::new(owned.vertices(), owned.triangles()).unwrap();
     let water = FlatWater::new(0.0);
@@ -235,15 +225,7 @@ fn bad_input_is_a_typed_error() {
     let airy = AiryWaves::new(waves(), 0.0, None).unwrap();
     let mut short_heights = vec![0.0; n - 1];
     let mut points2 = vec![Point3::origin(); n];
-    let mut buffers = StepBuffers {
-        points_ws: &mut points2,
-        points_rel: &mut [],
-        heights: &mut short_heights,
-        water_velocities: &mut [],
-        submerged: &mut [],
-        waterline: &mut [],
-        previous_flux: &mut [],
-    };
+    let mut buffers = vertex_buffers(&mut points2, &mut short_heights);
     let e = compute_hydrostatics_without_pieces(&hull, &pose, &airy, 0.0, &fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::BufferTooSmall { buffer: BufferKind::Heights, needed: n, got: n - 1 });
     // A grid the hull is outside of: the water's error, not a wrong force.
