@@ -413,33 +413,25 @@ pub struct Solver {
 }
 
 impl Solver {
+    /// One step at `pose`; with `pieces` false (the batch, which returns the forces alone)
+    /// the step without submerged triangles: the same forces to rounding, faster.
     fn step(
         &mut self,
         water: &Water,
         pose: Isometry3<f64>,
         m: &Motion,
+        pieces: bool,
     ) -> Result<WaterForces<f64>, hull_core::StepError> {
         let body = BodyPose::new(pose, m.center_of_mass);
         let motion =
             BodyMotion { linear_velocity: m.linear_velocity, angular_velocity: m.angular_velocity, mass: m.mass };
         let hull = self.hull.inner.as_hull();
-        self.scratch.compute_forces(&hull, &body, &motion, &water.surface, m.time, m.dt, &fluid(water), &m.params)
-    }
-
-    /// [`Solver::step`] without the submerged triangles (for the batch, which returns the
-    /// forces alone): the same forces to rounding, faster.
-    fn step_without_pieces(
-        &mut self,
-        water: &Water,
-        pose: Isometry3<f64>,
-        m: &Motion,
-    ) -> Result<WaterForces<f64>, hull_core::StepError> {
-        let body = BodyPose::new(pose, m.center_of_mass);
-        let motion =
-            BodyMotion { linear_velocity: m.linear_velocity, angular_velocity: m.angular_velocity, mass: m.mass };
-        let hull = self.hull.inner.as_hull();
-        let (surface, fluid) = (&water.surface, fluid(water));
-        self.scratch.compute_forces_without_pieces(&hull, &body, &motion, surface, m.time, m.dt, &fluid, &m.params)
+        let (surface, fluid, scratch) = (&water.surface, fluid(water), &mut self.scratch);
+        if pieces {
+            scratch.compute_forces(&hull, &body, &motion, surface, m.time, m.dt, &fluid, &m.params)
+        } else {
+            scratch.compute_forces_without_pieces(&hull, &body, &motion, surface, m.time, m.dt, &fluid, &m.params)
+        }
     }
 }
 
@@ -475,7 +467,7 @@ impl Solver {
             Translation3::from(vec3(position, "position")?),
             crate::arrays::rotation(rotation, "rotation")?,
         );
-        let out = py.detach(|| self.step(water, pose, &m)).map_err(step)?;
+        let out = py.detach(|| self.step(water, pose, &m, true)).map_err(step)?;
         Ok(Forces::new(&out, &self.scratch))
     }
 
@@ -513,7 +505,7 @@ impl Solver {
                     ..m
                 };
                 let pose = Isometry3::from_parts(Translation3::from(positions[i]), rotations[i]);
-                let f = self.step_without_pieces(water, pose, &mi).map_err(|e| (i, e))?;
+                let f = self.step(water, pose, &mi, false).map_err(|e| (i, e))?;
                 out.extend_from_slice(f.force.as_slice());
                 torques.extend_from_slice(f.torque.as_slice());
             }
