@@ -7,32 +7,15 @@
 //! `cargo bench --bench bodies [--features parallel]`
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hull_core::hydrodynamics::Damping;
+use hull_core::HydrodynamicParams;
 use hull_core::water::{FlatWater, SeaState, WaterSurface};
-use hull_core::{HydrodynamicParams, shapes};
+use hull_rapier::FloatingBodySet;
 use hull_rapier::record::{RecordOptions, Recorder};
-use hull_rapier::{FloatingBodySet, HullSource};
+use hull_validation::workload::wigley_fleet;
 use rapier3d::prelude::*;
 
 fn scene(boats: usize, keep_pieces: bool) -> (PhysicsWorld, FloatingBodySet) {
-    let mut world = PhysicsWorld::default();
-    let mut floating = FloatingBodySet::new();
-    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).unwrap();
-    let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
-    let side = (boats as f32).sqrt().ceil() as usize;
-    for k in 0..boats {
-        let at = Vector::new(12.0 * (k % side) as f32, 0.0, 6.0 * (k / side) as f32);
-        let (body, _) = world
-            .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
-        let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone())).unwrap();
-        let boat = floating.get_mut(h).unwrap();
-        boat.keep_pieces = keep_pieces;
-        boat.params = Some(HydrodynamicParams {
-            damping: Some(Damping::from_decay_time(mass, mass, 2.0)),
-            ..HydrodynamicParams::default()
-        });
-    }
-    (world, floating)
+    wigley_fleet(boats, keep_pieces, HydrodynamicParams::default())
 }
 
 fn bodies(c: &mut Criterion) {

@@ -8,10 +8,8 @@
 //! ratios.
 
 use hull_core::water::{FlatWater, HeightField, WaterSurface};
-use hull_core::{Fluid, Hull, Scratch};
-use hull_rapier::{FloatingBodySet, HullSource};
-use hull_validation::workload::{every_force, heeled_pose, icosphere};
-use rapier3d::prelude::*;
+use hull_core::{Fluid, Hull, HydrodynamicParams, Scratch};
+use hull_validation::workload::{every_force, heeled_pose, icosphere, wigley_fleet};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -73,29 +71,6 @@ fn steps<W: WaterSurface<f32>>(name: &str, view: &Hull<'_, f32>, water: &W, ever
     }
 }
 
-/// The `bodies_still_water` fleet of `benches/bodies.rs`: `boats` Wigley hulls of 1 498
-/// triangles, every force on (or, with `damping_only`, the hydrostatics and damping).
-fn fleet(boats: usize, keep_pieces: bool, damping_only: bool) -> (PhysicsWorld, FloatingBodySet) {
-    use hull_core::hydrodynamics::Damping;
-    use hull_core::{HydrodynamicParams, shapes};
-    let mut world = PhysicsWorld::default();
-    let mut floating = FloatingBodySet::new();
-    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).unwrap();
-    let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
-    let side = (boats as f32).sqrt().ceil() as usize;
-    for k in 0..boats {
-        let at = Vector::new(12.0 * (k % side) as f32, 0.0, 6.0 * (k / side) as f32);
-        let (body, _) = world
-            .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
-        let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone())).unwrap();
-        let boat = floating.get_mut(h).unwrap();
-        boat.keep_pieces = keep_pieces;
-        let rest = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
-        boat.params = Some(HydrodynamicParams { damping: Some(Damping::from_decay_time(mass, mass, 2.0)), ..rest });
-    }
-    (world, floating)
-}
-
 fn main() {
     for subdivisions in [3, 5] {
         let hull = icosphere::<f32>(subdivisions);
@@ -112,8 +87,10 @@ fn main() {
     }
     let water = FlatWater::new(0.0f32);
     for (name, damping_only) in [("100 boats, every force", false), ("100 boats, hydrostatics + damping", true)] {
-        let (mut wa, mut fa) = fleet(100, true, damping_only);
-        let (mut wb, mut fb) = fleet(100, false, damping_only);
+        // The `bodies_still_water` fleet of `benches/bodies.rs`.
+        let terms = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
+        let (mut wa, mut fa) = wigley_fleet(100, true, terms);
+        let (mut wb, mut fb) = wigley_fleet(100, false, terms);
         ab(name, 100 * 1498, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
     }
 }

@@ -4,11 +4,14 @@
 //!
 //! An icosphere of radius 1 m, its centre 0.1 m above still water and heeled by
 //! (0.5, 0.3, 0.2) rad, so that about half of it is under water and many triangles are cut;
-//! for the hydrodynamic terms, every term on and the body moving ahead and sinking.
+//! for the hydrodynamic terms, every term on and the body moving ahead and sinking. And the
+//! fleet of `benches/bodies.rs` and `examples/pieces_ab.rs`: Wigley boats through rapier.
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, OwnedHull, Real, shapes};
+use hull_rapier::{FloatingBodySet, HullSource};
+use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
 
 /// The heeled, half-submerged pose: at (3, 0.1, −2) m, Euler angles (0.5, 0.3, 0.2) rad,
 /// centre of mass at the body origin.
@@ -42,4 +45,30 @@ pub fn every_force<T: Real>() -> (BodyMotion<T>, HydrodynamicParams<T>) {
         ..HydrodynamicParams::default()
     };
     (motion, params)
+}
+
+/// `boats` Wigley hulls of 1 498 triangles (8 × 1.3 × 0.5 m, 30 × 8 panels) at rest on a grid
+/// at y = 0, each with `terms` plus damping with a 2 s decay, and `keep_pieces` set.
+pub fn wigley_fleet(
+    boats: usize,
+    keep_pieces: bool,
+    terms: HydrodynamicParams<f32>,
+) -> (PhysicsWorld, FloatingBodySet) {
+    let mut world = PhysicsWorld::default();
+    let mut floating = FloatingBodySet::new();
+    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).expect("a Wigley hull is valid");
+    let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
+    let side = (boats as f32).sqrt().ceil() as usize;
+    for k in 0..boats {
+        let at = Vector::new(12.0 * (k % side) as f32, 0.0, 6.0 * (k / side) as f32);
+        let (body, _) = world
+            .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
+        let h = floating
+            .insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone()))
+            .expect("a dynamic body with a closed hull");
+        let boat = floating.get_mut(h).expect("just inserted");
+        boat.keep_pieces = keep_pieces;
+        boat.params = Some(HydrodynamicParams { damping: Some(Damping::from_decay_time(mass, mass, 2.0)), ..terms });
+    }
+    (world, floating)
 }
