@@ -363,8 +363,30 @@ fn write_lane<T: Real>(
 pub(crate) enum HeightSource<'a, T> {
     /// Still water: `h = h₀ + k · v` from the block's corners (`v` relative to `O`).
     Linear { k: Vector3<T>, h0: T },
-    /// One height per vertex, already computed (`h = y − η`, m).
-    PerVertex(&'a [T]),
+    /// One height per vertex, already computed (`h = y − η`, m), and a floor under them when
+    /// the water's highest elevation is known.
+    PerVertex { heights: &'a [T], floor: Option<HeightFloor<T>> },
+}
+
+/// A plane under every vertex height: `h ≥ h₀ + k · v − slack` at each vertex `v` (relative
+/// to `O`), with `h₀ = (G_y − η_max) + k · (O − G)`: the heights the body would have in
+/// still water at the water's highest elevation, less their rounding.
+#[derive(Clone, Copy)]
+pub(crate) struct HeightFloor<T> {
+    pub(crate) k: Vector3<T>,
+    pub(crate) h0: T,
+    pub(crate) slack: T,
+}
+
+/// The still-water heights `h₀ + k · v` over a block's box lie within `h_c ± r`; returns
+/// `(h_c, r, margin)`, the margin covering their rounding (so that a block whose corners are
+/// within rounding of the surface stays on the exact lane path).
+#[inline(always)]
+fn box_heights<T: Real>(bounds: &[T; 6], k: &Vector3<T>, h0: T) -> (T, T, T) {
+    let [cx, cy, cz, ex, ey, ez] = *bounds;
+    let hc = h0 + k.x * cx + k.y * cy + k.z * cz;
+    let r = k.x.abs() * ex + k.y.abs() * ey + k.z.abs() * ez;
+    (hc, r, (hc.abs() + r) * T::default_epsilon() * T::lit(16.0))
 }
 
 /// What the pass without pieces sums, in the body frame about the centre of mass.
@@ -407,13 +429,18 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     for (b, block) in blocks.iter().enumerate() {
         let first = b * LANES;
         let lanes_here = LANES.min(triangle_count - first);
+        if let HeightSource::PerVertex { floor: Some(floor), .. } = heights {
+            // Above the water's highest elevation as a whole: dry, whatever the water does.
+            let (hc, r, margin) = box_heights(&block.bounds, &floor.k, floor.h0);
+            if hc - r > margin + floor.slack {
+                if V::VISITS_DRY {
+                    hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                }
+                continue;
+            }
+        }
         if let HeightSource::Linear { k, h0 } = heights {
-            // The heights over the block's box lie within h_c ± r; the margin keeps a block
-            // whose corners are within rounding of the surface on the exact lane path.
-            let [cx, cy, cz, ex, ey, ez] = block.bounds;
-            let hc = h0 + k.x * cx + k.y * cy + k.z * cz;
-            let r = k.x.abs() * ex + k.y.abs() * ey + k.z.abs() * ez;
-            let margin = (hc.abs() + r) * T::default_epsilon() * T::lit(16.0);
+            let (hc, r, margin) = box_heights(&block.bounds, &k, h0);
             if hc + r < -margin {
                 whole_blocks.add(&block.integrals);
                 if V::SUMS_PIECES {
@@ -431,7 +458,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
         let mut h = [[zero; LANES]; 3];
         match heights {
             HeightSource::Linear { k, h0 } => linear_heights(&block.corners, &k, h0, &mut h),
-            HeightSource::PerVertex(per_vertex) => {
+            HeightSource::PerVertex { heights: per_vertex, .. } => {
                 // In range: the hull validated its indices, and the lanes past the last
                 // triangle point at vertex 0.
                 for (corner, indices) in block.vertices.iter().enumerate() {

@@ -20,7 +20,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::Real;
-use crate::body_lanes::{self, HeightSource};
+use crate::body_lanes::{self, HeightFloor, HeightSource};
 use crate::clip::{SubmergedTriangle, TriangleCut, WaterlineSegment, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
@@ -28,7 +28,10 @@ use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
 };
 use crate::hydrostatics::{Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes};
-use crate::water::WaterSurface;
+use crate::water::{QUERY_LANES, WaterSurface};
+
+// The vertices' lanes are the water query's.
+const _: () = assert!(LANES == QUERY_LANES);
 
 /// Where a body is: its pose and its centre of mass.
 #[derive(Clone, Copy, Debug)]
@@ -181,24 +184,82 @@ pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
             *h = above + rel.y;
             finite &= h.is_finite();
         }
-        if !finite {
-            let vertex = heights.iter().position(|h| !h.is_finite()).unwrap_or(0);
-            return Err(StepError::NonFiniteWaterHeight { vertex });
-        }
+        first_non_finite_elevation(finite, heights)?;
         return Ok(com_ws);
     }
-    for ((v, rel), ws) in hull.vertices().iter().zip(points_rel.iter_mut()).zip(points_ws.iter_mut()) {
-        *rel = rotation * (v - pose.center_of_mass);
+    let rotation = rotation.into_inner();
+    let (vertex_chunks, vertex_rest) = hull.vertices().as_chunks::<LANES>();
+    let (rel_chunks, rel_rest) = points_rel.as_chunks_mut::<LANES>();
+    let (ws_chunks, ws_rest) = points_ws.as_chunks_mut::<LANES>();
+    for ((vertices, rel), ws) in vertex_chunks.iter().zip(rel_chunks).zip(ws_chunks.iter_mut()) {
+        let [x, y, z] = rotate_lanes(vertices, &pose.center_of_mass, &rotation);
+        for l in 0..LANES {
+            rel[l] = Vector3::new(x[l], y[l], z[l]);
+            ws[l] = com_ws + rel[l];
+        }
+    }
+    for ((v, rel), ws) in vertex_rest.iter().zip(rel_rest).zip(ws_rest) {
+        *rel = rotate_one(v, &pose.center_of_mass, &rotation);
         *ws = com_ws + *rel;
     }
     water.elevations(points_ws, time, heights)?;
-    for (vertex, (h, rel)) in heights.iter_mut().zip(points_rel.iter()).enumerate() {
-        if !h.is_finite() {
-            return Err(StepError::NonFiniteWaterHeight { vertex });
-        }
+    let mut finite = true;
+    for (h, rel) in heights.iter_mut().zip(points_rel.iter()) {
+        finite &= h.is_finite();
         *h = (com_ws.y - *h) + rel.y;
     }
+    first_non_finite_elevation(finite, heights)?;
     Ok(com_ws)
+}
+
+/// `R (v − G)` of eight vertices, by coordinate (`[x, y, z]`, each by lane): the rotation as
+/// vector code across the vertices. [`rotate_one`] is the same arithmetic for one vertex.
+#[inline(always)]
+fn rotate_lanes<T: Real>(
+    vertices: &[Point3<T>; LANES],
+    center_of_mass: &Point3<T>,
+    rotation: &nalgebra::Matrix3<T>,
+) -> [[T; LANES]; 3] {
+    // Plain loops: `array::from_fn` here is left as calls, not inlined.
+    let [dx, dy, dz] = offsets_lanes(vertices, center_of_mass);
+    let mut rotated = [[T::zero(); LANES]; 3];
+    for (row, out) in rotated.iter_mut().enumerate() {
+        let (a, b, c) = (rotation[(row, 0)], rotation[(row, 1)], rotation[(row, 2)]);
+        for l in 0..LANES {
+            out[l] = a * dx[l] + b * dy[l] + c * dz[l];
+        }
+    }
+    rotated
+}
+
+/// `v − G` of eight vertices, by coordinate.
+#[inline(always)]
+fn offsets_lanes<T: Real>(vertices: &[Point3<T>; LANES], center_of_mass: &Point3<T>) -> [[T; LANES]; 3] {
+    let mut d = [[T::zero(); LANES]; 3];
+    for (l, v) in vertices.iter().enumerate() {
+        d[0][l] = v.x - center_of_mass.x;
+        d[1][l] = v.y - center_of_mass.y;
+        d[2][l] = v.z - center_of_mass.z;
+    }
+    d
+}
+
+/// `R (v − G)` of one vertex, in the order of [`rotate_lanes`] (the same value to the bit).
+#[inline(always)]
+fn rotate_one<T: Real>(vertex: &Point3<T>, center_of_mass: &Point3<T>, rotation: &nalgebra::Matrix3<T>) -> Vector3<T> {
+    let d = vertex - center_of_mass;
+    let row = |r: usize| rotation[(r, 0)] * d.x + rotation[(r, 1)] * d.y + rotation[(r, 2)] * d.z;
+    Vector3::new(row(0), row(1), row(2))
+}
+
+/// The error for the first non-finite water elevation, when `finite` says there is one:
+/// the heights computed from it are not finite either.
+fn first_non_finite_elevation<T: Real>(finite: bool, heights: &[T]) -> Result<(), StepError> {
+    if finite {
+        return Ok(());
+    }
+    let vertex = heights.iter().position(|h| !h.is_finite()).unwrap_or(0);
+    Err(StepError::NonFiniteWaterHeight { vertex })
 }
 
 /// What the single pass over the hull triangles hands its pieces and dry triangles to.
@@ -544,17 +605,52 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         check_len(BufferKind::PointsWorld, points_ws.len(), n)?;
         check_len(BufferKind::Heights, heights.len(), n)?;
         let (points_ws, heights) = (&mut points_ws[..n], &mut heights[..n]);
-        for (v, ws) in hull.vertices().iter().zip(points_ws.iter_mut()) {
-            *ws = self.com_ws + r * (v - pose.center_of_mass);
-        }
-        water.elevations(points_ws, time, heights)?;
-        for (vertex, (h, v)) in heights.iter_mut().zip(hull.vertices()).enumerate() {
-            if !h.is_finite() {
-                return Err(StepError::NonFiniteWaterHeight { vertex });
+        let (com_ws, center_of_mass) = (self.com_ws, pose.center_of_mass);
+        // Eight vertices at a time: rotated in lanes, queried while their points are fresh,
+        // and `h = (G_y − η) + r_y` from the rotated `y` still at hand.
+        let mut finite = true;
+        let (vertex_chunks, vertex_rest) = hull.vertices().as_chunks::<LANES>();
+        let (ws_chunks, ws_rest) = points_ws.as_chunks_mut::<LANES>();
+        let (height_chunks, height_rest) = heights.as_chunks_mut::<LANES>();
+        for ((vertices, ws), h) in vertex_chunks.iter().zip(ws_chunks).zip(height_chunks) {
+            let [x, y, z] = rotate_lanes(vertices, &center_of_mass, r);
+            let (mut world_x, mut world_z) = ([T::zero(); LANES], [T::zero(); LANES]);
+            for l in 0..LANES {
+                ws[l] = com_ws + Vector3::new(x[l], y[l], z[l]);
+                (world_x[l], world_z[l]) = (ws[l].x, ws[l].z);
             }
-            *h = (self.com_ws.y - *h) + k.dot(&(v - pose.center_of_mass));
+            water.elevation_lanes(&world_x, &world_z, time, h)?;
+            for l in 0..LANES {
+                finite &= h[l].is_finite();
+                h[l] = (com_ws.y - h[l]) + y[l];
+            }
         }
-        Ok(HeightSource::PerVertex(heights))
+        let mut rest_y = [T::zero(); LANES];
+        for ((v, ws), y) in vertex_rest.iter().zip(ws_rest.iter_mut()).zip(rest_y.iter_mut()) {
+            let rotated = rotate_one(v, &center_of_mass, r);
+            *ws = com_ws + rotated;
+            *y = rotated.y;
+        }
+        water.elevations(ws_rest, time, height_rest)?;
+        for (h, y) in height_rest.iter_mut().zip(rest_y) {
+            finite &= h.is_finite();
+            *h = (com_ws.y - *h) + y;
+        }
+        first_non_finite_elevation(finite, heights)?;
+        let floor = water.elevation_bounds().map(|(_, highest)| {
+            // Every h is (G_y − η) + k · (v − G) ≥ (G_y − η_max) + k · (O − G) + k · (v − O),
+            // each side rounded on numbers up to |G_y| + |η_max| + max |k · (v − G)|.
+            let properties = hull.properties();
+            let (lo, hi) = (properties.bounds_min - center_of_mass, properties.bounds_max - center_of_mass);
+            let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
+            let scale = com_ws.y.abs() + highest.abs() + reach;
+            HeightFloor {
+                k,
+                h0: (com_ws.y - highest) + k.dot(&self.offset),
+                slack: scale * T::default_epsilon() * T::lit(16.0),
+            }
+        });
+        Ok(HeightSource::PerVertex { heights, floor: floor.filter(|f| f.h0.is_finite() && f.slack.is_finite()) })
     }
 
     /// A body-frame wrench in the world: `(R F, R τ)`.
@@ -621,7 +717,7 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
         }
         let water_velocity = match (uniform_velocity, &heights) {
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
-            (None, HeightSource::PerVertex(per_vertex)) if velocity_per_vertex => {
+            (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
                 check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
                 let velocities = &mut water_velocities[..n];
                 water_velocities_of_wet_triangles(

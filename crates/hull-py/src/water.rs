@@ -4,7 +4,7 @@
 use hull_core::nalgebra::{self, Point3, Vector3};
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
-    SeaState, WaterSurface, WaveComponent,
+    QUERY_LANES, SeaState, WaterSurface, WaveComponent,
 };
 use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -67,6 +67,15 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
         self.inner().elevations(points, time, out)
     }
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.inner().elevation_lanes(x, z, time, out)
+    }
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.inner().velocity(point, time) + self.current
     }
@@ -75,6 +84,9 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
     }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.inner().uniform_velocity().map(|u| u + self.current)
+    }
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        self.inner().elevation_bounds()
     }
     fn uniform_elevation(&self) -> Option<T> {
         self.inner().uniform_elevation()

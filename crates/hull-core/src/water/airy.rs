@@ -96,6 +96,14 @@ impl<T: Real> WaveComponent<T> {
 }
 
 /// Checks every component ([`WaveComponent::is_valid`]).
+/// Bounds on `η = mean + Σ aᵢ cos θᵢ` (Airy and Gerstner): `mean ± Σ aᵢ`, widened by the
+/// rounding of a sum of that many terms.
+pub(crate) fn wave_elevation_bounds<T: Real>(mean: T, components: &[WaveComponent<T>]) -> Option<(T, T)> {
+    let reach = components.iter().fold(T::zero(), |sum, c| sum + c.amplitude);
+    let (lo, hi) = super::widen_for_rounding(mean - reach, mean + reach, mean.abs() + reach, 2 * components.len() + 2);
+    (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+}
+
 pub(crate) fn require_valid_components<T: Real>(components: &[WaveComponent<T>]) -> Result<(), WaterError> {
     require(
         components.iter().all(WaveComponent::is_valid),
@@ -175,6 +183,11 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
             }
         }
         Ok(())
+    }
+
+    /// `mean ± Σ aᵢ`, widened for the rounding of the sum.
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        wave_elevation_bounds(self.mean_level, self.components.as_ref())
     }
 
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {

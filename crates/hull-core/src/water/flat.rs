@@ -50,4 +50,9 @@ impl<T: Real> WaterSurface<T> for FlatWater<T> {
     fn uniform_elevation(&self) -> Option<T> {
         Some(self.level)
     }
+
+    #[inline]
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        Some((self.level, self.level))
+    }
 }

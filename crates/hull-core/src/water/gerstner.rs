@@ -18,7 +18,7 @@
 
 use nalgebra::{Matrix2, Point3, Vector2, Vector3};
 
-use super::airy::require_valid_components;
+use super::airy::{require_valid_components, wave_elevation_bounds};
 use super::{WaterSurface, WaveComponent, require};
 use crate::Real;
 use crate::error::WaterError;
@@ -113,6 +113,11 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for GerstnerWaves<T,
         }
         let p0 = self.rest_position(x, z, time);
         Ok(self.surface_point(p0, time).1)
+    }
+
+    /// `mean ± Σ aᵢ` (the particles' heights), widened for the rounding of the sum.
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        wave_elevation_bounds(self.mean_level, self.components.as_ref())
     }
 
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {

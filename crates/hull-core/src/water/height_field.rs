@@ -18,7 +18,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::{WaterSurface, require};
+use super::{QUERY_LANES, WaterSurface, require};
 use crate::Real;
 use crate::error::WaterError;
 
@@ -45,6 +45,9 @@ pub struct HeightField<T, S> {
     /// `1 / spacing`: queries multiply instead of dividing.
     inverse_spacing: T,
     edge: EdgePolicy,
+    /// [`WaterSurface::elevation_bounds`] of the planes, from the node heights at the last
+    /// [`HeightField::update_planes`] (`None` if one of them was not finite).
+    bounds: Option<(T, T)>,
     storage: S,
 }
 
@@ -76,7 +79,8 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         }
         let inverse_spacing = T::one() / spacing;
         require(inverse_spacing.is_finite(), "spacing", "too small: its inverse overflows")?;
-        let mut field = Self { nx, nz, origin, spacing, inverse_spacing, edge: EdgePolicy::Error, storage };
+        let mut field =
+            Self { nx, nz, origin, spacing, inverse_spacing, edge: EdgePolicy::Error, bounds: None, storage };
         field.update_planes()?;
         Ok(field)
     }
@@ -142,11 +146,15 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         // |η| ≤ 5 max|h| inside a cell (h₀₀ plus two differences of at most 2 max|h|), so this
         // bound keeps every interpolated elevation finite.
         let limit = T::max_value().unwrap_or(T::one()) / T::lit(8.0);
-        require(
-            heights.iter().all(|h| h.is_finite() && h.abs() <= limit),
-            "heights",
-            "every node height must be finite (and below an eighth of the scalar's maximum)",
-        )
+        let valid = heights.iter().all(|h| h.is_finite() && h.abs() <= limit);
+        // Each plane is a convex combination of its cell's three corners (weights 1 − u,
+        // u − v, v for u ≥ v, and alike above the diagonal), so the nodes bound it; its
+        // five rounded operations act on numbers up to 2 max|h|.
+        self.bounds = valid.then(|| {
+            let (lo, hi) = heights.iter().fold((heights[0], heights[0]), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+            super::widen_for_rounding(lo, hi, T::lit(2.0) * lo.abs().max(hi.abs()), 5)
+        });
+        require(valid, "heights", "every node height must be finite (and below an eighth of the scalar's maximum)")
     }
 
     /// Sets every node height to `height(x, z)` and updates the planes.
@@ -196,6 +204,12 @@ impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
             row: self.nz - 1,
             clamp: self.edge == EdgePolicy::Clamp,
             planes: &self.storage.as_ref()[self.nx * self.nz..],
+            // Cell numbers in `i32` and node indices exact in `T`: every grid that fits in
+            // memory in practice; a larger one takes the per-point query.
+            lanes_fit: self.nx <= LARGEST_LANE_GRID && self.nz <= LARGEST_LANE_GRID && {
+                let cells = (self.nx - 1) * (self.nz - 1);
+                cells <= (i32::MAX as usize - 6) / 6
+            },
         }
     }
 
@@ -217,7 +231,12 @@ struct GridLookup<'a, T> {
     row: usize,
     clamp: bool,
     planes: &'a [T],
+    /// Whether [`GridLookup::query_lanes`] may serve this grid (its `i32` arithmetic is exact).
+    lanes_fit: bool,
 }
+
+/// The most nodes along an axis for the batched query: its floor needs `f_x, f_z < 2²³`.
+const LARGEST_LANE_GRID: usize = 1 << 23;
 
 impl<T: Real> GridLookup<'_, T> {
     #[inline(always)]
@@ -247,6 +266,51 @@ impl<T: Real> GridLookup<'_, T> {
         let c = &self.planes[cell..cell + 3];
         Ok(c[0] + c[1] * u + c[2] * v)
     }
+
+    /// [`GridLookup::query`] of eight points at once, in lanes: `false` (with `out`
+    /// unspecified) when one of them is not inside the grid or not finite, for the caller to
+    /// ask each point alone (which reports the error or clamps).
+    ///
+    /// The same arithmetic as the per-point query, so the same heights to the bit: the cell
+    /// and the position in it by lane (truncation and `i32` cell numbers, which vectorise
+    /// where `i64` does not), the three plane coefficients gathered per lane, the plane
+    /// evaluated by lane.
+    #[inline(always)]
+    fn query_lanes(&self, x: &[T; QUERY_LANES], z: &[T; QUERY_LANES], out: &mut [T; QUERY_LANES]) -> bool {
+        let zero = T::zero();
+        let (mut fx, mut fz) = ([zero; QUERY_LANES], [zero; QUERY_LANES]);
+        let mut inside = true;
+        for l in 0..QUERY_LANES {
+            fx[l] = (x[l] - self.origin[0]) * self.inverse_spacing;
+            fz[l] = (z[l] - self.origin[1]) * self.inverse_spacing;
+            // `&`, not `&&`: no branch per comparison. NaN compares false, so a non-finite
+            // point is not inside.
+            inside &= (fx[l] >= zero) & (fx[l] <= self.max_u) & (fz[l] >= zero) & (fz[l] <= self.max_v);
+        }
+        if !inside {
+            return false;
+        }
+        let (last_i, last_j, row) = (self.last_i as i32, self.last_j as i32, self.row as i32);
+        let (mut u, mut v, mut cell) = ([zero; QUERY_LANES], [zero; QUERY_LANES], [0i32; QUERY_LANES]);
+        for l in 0..QUERY_LANES {
+            // 0 ≤ fx ≤ n_x − 1 < 2²³ here (checked above and by `lanes_fit`).
+            let i = fx[l].floor_to_i32_in_range().min(last_i);
+            let j = fz[l].floor_to_i32_in_range().min(last_j);
+            u[l] = fx[l] - T::of_i32(i);
+            v[l] = fz[l] - T::of_i32(j);
+            cell[l] = 6 * (i * row + j) + if u[l] >= v[l] { 0 } else { 3 };
+        }
+        let mut c = [[zero; QUERY_LANES]; 3];
+        for l in 0..QUERY_LANES {
+            let at = cell[l] as usize;
+            let plane = &self.planes[at..at + 3];
+            (c[0][l], c[1][l], c[2][l]) = (plane[0], plane[1], plane[2]);
+        }
+        for l in 0..QUERY_LANES {
+            out[l] = c[0][l] + c[1][l] * u[l] + c[2][l] * v[l];
+        }
+        true
+    }
 }
 
 impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
@@ -260,8 +324,37 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
             return Err(WaterError::BufferTooSmall { needed: points.len(), got: out.len() });
         }
         let lookup = self.lookup();
-        for (p, eta) in points.iter().zip(out.iter_mut()) {
+        let out = &mut out[..points.len()];
+        let (point_chunks, rest_points) = points.as_chunks::<QUERY_LANES>();
+        let (out_chunks, rest_out) = out.as_chunks_mut::<QUERY_LANES>();
+        for (chunk, etas) in point_chunks.iter().zip(out_chunks.iter_mut()) {
+            let x = chunk.map(|p| p.x);
+            let z = chunk.map(|p| p.z);
+            if !(lookup.lanes_fit && lookup.query_lanes(&x, &z, etas)) {
+                for (p, eta) in chunk.iter().zip(etas.iter_mut()) {
+                    *eta = lookup.query(p.x, p.z)?;
+                }
+            }
+        }
+        for (p, eta) in rest_points.iter().zip(rest_out.iter_mut()) {
             *eta = lookup.query(p.x, p.z)?;
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        _time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        let lookup = self.lookup();
+        if !(lookup.lanes_fit && lookup.query_lanes(x, z, out)) {
+            for l in 0..QUERY_LANES {
+                out[l] = lookup.query(x[l], z[l])?;
+            }
         }
         Ok(())
     }
@@ -270,6 +363,14 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         Some(Vector3::zeros())
+    }
+
+    /// The lowest and highest node heights at the last [`HeightField::update_planes`]
+    /// (widened for rounding): the planes interpolate between them, and a clamped query
+    /// takes the edge's.
+    #[inline]
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        self.bounds
     }
 }
 

@@ -29,6 +29,9 @@ pub use gerstner::GerstnerWaves;
 pub use height_field::{EdgePolicy, HeightField};
 pub use spectrum::{SeaState, Spectrum};
 
+/// Points per call of [`WaterSurface::elevation_lanes`].
+pub const QUERY_LANES: usize = 8;
+
 /// A water surface `y = η(x, z, t)` with a velocity field under it.
 ///
 /// World frame, Y up, SI units. Implementations must be deterministic: the same query
@@ -50,6 +53,24 @@ pub trait WaterSurface<T: Real> {
             *eta = self.elevation(p.x, p.z, time)?;
         }
         Ok(())
+    }
+
+    /// The elevations under eight points given by coordinate: `out[l] = η(x[l], z[l], t)`, m.
+    ///
+    /// The steps without pieces query the hull's vertices eight at a time with this, as they
+    /// rotate them, so that a surface whose query runs as vector code (the
+    /// [`HeightField`]'s) takes them straight from the lanes. The default hands the points to
+    /// [`WaterSurface::elevations`]; an override must give the same heights as that.
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        let points: [Point3<T>; QUERY_LANES] = core::array::from_fn(|l| Point3::new(x[l], T::zero(), z[l]));
+        self.elevations(&points, time, out)
     }
 
     /// The velocity of the water at a world point at or under the surface, m/s: the
@@ -87,6 +108,24 @@ pub trait WaterSurface<T: Real> {
     fn uniform_elevation(&self) -> Option<T> {
         None
     }
+
+    /// Bounds `(lowest, highest)` on every elevation the surface gives, anywhere and at any
+    /// time, rounding included, m; `None` when it cannot say (the default).
+    ///
+    /// The steps without pieces skip the blocks of hull triangles that lie wholly above the
+    /// highest (they add nothing to the pressure), so the bounds must hold: an elevation
+    /// above `highest` would be missed. Loose bounds only cost speed.
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        None
+    }
+}
+
+/// `(lo − slack, hi + slack)` with `slack = count · 4 ε · scale`: bounds on a value computed
+/// in `count` rounded operations on numbers of magnitude up to `scale`, from bounds on its
+/// exact value.
+pub(crate) fn widen_for_rounding<T: Real>(lo: T, hi: T, scale: T, count: usize) -> (T, T) {
+    let slack = scale * T::default_epsilon() * T::lit(4.0 * (count as f64 + 1.0));
+    (lo - slack, hi + slack)
 }
 
 impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
@@ -97,6 +136,17 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
     #[inline]
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
         (**self).elevations(points, time, out)
+    }
+
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        (**self).elevation_lanes(x, z, time, out)
     }
     #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
@@ -113,6 +163,10 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
     #[inline]
     fn uniform_elevation(&self) -> Option<T> {
         (**self).uniform_elevation()
+    }
+    #[inline]
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        (**self).elevation_bounds()
     }
 }
 
@@ -144,6 +198,17 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
         self.water.elevations(points, time, out)
     }
+
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.water.elevation_lanes(x, z, time, out)
+    }
     #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.water.velocity(point, time) + self.current
@@ -159,6 +224,10 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     #[inline]
     fn uniform_elevation(&self) -> Option<T> {
         self.water.uniform_elevation()
+    }
+    #[inline]
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        self.water.elevation_bounds()
     }
 }
 

@@ -1,0 +1,229 @@
+//! The water queries the steps use besides `elevation`: the height field's batched queries
+//! (`elevations`, `elevation_lanes`) give the point query's heights to the bit, errors
+//! included; every surface's `elevation_bounds` hold wherever it is asked; and the blocks the
+//! step without pieces skips above the water's highest elevation change no bit of its result.
+
+use hull_core::nalgebra::{Isometry3, Point3, Vector3};
+use hull_core::water::{
+    AiryWaves, EdgePolicy, FlatWater, GerstnerWaves, HeightField, QUERY_LANES, SeaState, WaterSurface, WaveComponent,
+    WithCurrent,
+};
+use hull_core::{
+    BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Real, Scratch, WaterError, WaterForces, shapes,
+};
+use hull_validation::Rng;
+
+fn grid<T: Real>(edge: EdgePolicy) -> HeightField<T, Vec<T>> {
+    let mut grid = HeightField::allocate(33, 21, [T::lit(-4.0), T::lit(-2.5)], T::lit(0.25), T::zero()).unwrap();
+    grid.fill(|x, z| T::lit(0.3) * (T::lit(1.3) * x).sin() * (T::lit(0.8) * z).cos() + T::lit(0.05) * x).unwrap();
+    grid.with_edge_policy(edge)
+}
+
+/// Points inside the grid, on its nodes and edges, and (with `outside`) beyond it.
+fn points<T: Real>(rng: &mut Rng, count: usize, outside: bool) -> Vec<Point3<T>> {
+    let (lo_x, hi_x, lo_z, hi_z) = if outside { (-6.0, 6.0, -4.0, 4.0) } else { (-4.0, 4.0, -2.5, 2.5) };
+    (0..count)
+        .map(|i| {
+            let (x, z) = match i % 5 {
+                // Exactly on a node, where the floor must not round up.
+                0 => (-4.0 + 0.25 * (i % 33) as f64, -2.5 + 0.25 * (i % 21) as f64),
+                1 => (4.0, rng.range(lo_z, hi_z)),
+                _ => (rng.range(lo_x, hi_x), rng.range(lo_z, hi_z)),
+            };
+            Point3::new(T::lit(x), T::lit(rng.range(-1.0, 1.0)), T::lit(z))
+        })
+        .collect()
+}
+
+/// `elevations` and `elevation_lanes` against `elevation`, point by point, bit for bit.
+fn assert_batches_match<T: Real>(water: &HeightField<T, Vec<T>>, points: &[Point3<T>]) {
+    let pointwise: Vec<Result<T, WaterError>> = points.iter().map(|p| water.elevation(p.x, p.z, T::zero())).collect();
+    let mut batch = vec![T::zero(); points.len()];
+    match water.elevations(points, T::zero(), &mut batch) {
+        Ok(()) => {
+            for (i, (b, p)) in batch.iter().zip(&pointwise).enumerate() {
+                assert_eq!(Ok(*b), *p, "elevations, point {i}");
+            }
+        }
+        // The batch stops at the first point the pointwise query refuses, with its error.
+        Err(e) => assert_eq!(Some(&Err(e)), pointwise.iter().find(|r| r.is_err()), "elevations' error"),
+    }
+    for (chunk, expected) in points.chunks_exact(QUERY_LANES).zip(pointwise.chunks_exact(QUERY_LANES)) {
+        let x = std::array::from_fn(|l| chunk[l].x);
+        let z = std::array::from_fn(|l| chunk[l].z);
+        let mut out = [T::zero(); QUERY_LANES];
+        match water.elevation_lanes(&x, &z, T::zero(), &mut out) {
+            Ok(()) => assert!(out.iter().zip(expected).all(|(o, e)| Ok(*o) == *e), "lanes {out:?} vs {expected:?}"),
+            Err(e) => assert_eq!(Some(&Err(e)), expected.iter().find(|r| r.is_err()), "lanes' error"),
+        }
+    }
+}
+
+#[test]
+fn batched_height_field_queries_give_the_point_query_to_the_bit() {
+    let mut rng = Rng(11);
+    for count in [1, 7, 8, 9, 64, 1001] {
+        for (outside, edge) in [(false, EdgePolicy::Error), (true, EdgePolicy::Error), (true, EdgePolicy::Clamp)] {
+            assert_batches_match(&grid::<f64>(edge), &points(&mut rng, count, outside));
+            assert_batches_match(&grid::<f32>(edge), &points(&mut rng, count, outside));
+        }
+    }
+    // A non-finite coordinate in a batch of eight: the point query's error, in lanes too.
+    let water = grid::<f64>(EdgePolicy::Clamp);
+    let mut bad = points::<f64>(&mut rng, 8, false);
+    bad[5].z = f64::NAN;
+    assert_batches_match(&water, &bad);
+    let mut out = [0.0; QUERY_LANES];
+    let (x, z) = (std::array::from_fn(|l| bad[l].x), std::array::from_fn(|l| bad[l].z));
+    let err = water.elevation_lanes(&x, &z, 0.0, &mut out).unwrap_err();
+    assert_eq!(err, WaterError::NonFiniteQuery);
+}
+
+/// Every elevation asked at `count` random points and times lies within the bounds.
+fn assert_bounds_hold<T: Real, W: WaterSurface<T>>(name: &str, water: &W, rng: &mut Rng, extent: f64, count: usize) {
+    let (lo, hi) = water.elevation_bounds().unwrap_or_else(|| panic!("{name}: no bounds"));
+    for _ in 0..count {
+        let (x, z, t) = (rng.range(-extent, extent), rng.range(-extent, extent), rng.range(0.0, 600.0));
+        let eta = water.elevation(T::lit(x), T::lit(z), T::lit(t)).unwrap();
+        assert!(lo <= eta && eta <= hi, "{name}: η({x}, {z}, {t}) = {eta:?} outside [{lo:?}, {hi:?}]");
+    }
+}
+
+#[test]
+fn elevation_bounds_hold_everywhere_and_are_tight() {
+    let mut rng = Rng(12);
+    fn components<T: Real>() -> [WaveComponent<T>; 3] {
+        [(0.6, 14.0, 0.3, 0.0), (0.25, 6.0, 1.7, 1.0), (0.1, 3.0, -0.4, 2.5)].map(|(a, l, d, p)| {
+            WaveComponent::new(T::lit(a), T::lit(l), T::lit(d), T::lit(p), None, T::lit(9.81)).unwrap()
+        })
+    }
+    let airy = AiryWaves::new(components::<f64>(), 0.4, None).unwrap();
+    assert_bounds_hold("airy", &airy, &mut rng, 200.0, 20_000);
+    let (lo, hi) = airy.elevation_bounds().unwrap();
+    assert!((hi - 1.35).abs() < 1e-12 && (lo + 0.55).abs() < 1e-12, "airy: [{lo}, {hi}] for 0.4 ± 0.95");
+    // Where the components line up the surface reaches its bound: at x = z = t = 0 every
+    // phase is its own, so the crest of one tall component comes within rounding of it.
+    let one = AiryWaves::new([WaveComponent::new(0.5, 10.0, 0.0, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
+    let (_, hi) = one.elevation_bounds().unwrap();
+    assert!(hi - one.elevation(0.0, 0.0, 0.0).unwrap() < 1e-14, "a crest at its bound");
+    let gerstner = GerstnerWaves::new(components::<f64>(), -0.2, 0.8).unwrap();
+    assert_bounds_hold("gerstner", &gerstner, &mut rng, 200.0, 5_000);
+    let sea = SeaState::jonswap(3.0, 9.0, 3.3).with_seed(7).airy::<f64>(48).unwrap();
+    assert_bounds_hold("sea state", &sea, &mut rng, 500.0, 20_000);
+    let f32_airy = AiryWaves::new(components::<f32>(), 0.4f32, None).unwrap();
+    assert_bounds_hold("airy f32", &f32_airy, &mut rng, 200.0, 20_000);
+    assert_bounds_hold("current", &WithCurrent::new(airy, Vector3::new(1.0, 0.0, 0.0)), &mut rng, 50.0, 1_000);
+    assert_eq!(FlatWater::new(-0.75).elevation_bounds(), Some((-0.75, -0.75)));
+    // The grid: the node heights' range, from the clamped edges too.
+    let clamped = grid::<f64>(EdgePolicy::Clamp);
+    assert_bounds_hold("grid", &clamped, &mut rng, 8.0, 20_000);
+    let nodes = clamped.heights();
+    let (min, max) = nodes.iter().fold((f64::MAX, f64::MIN), |(a, b), &h| (a.min(h), b.max(h)));
+    let (lo, hi) = clamped.elevation_bounds().unwrap();
+    assert!(min - lo < 1e-12 && hi - max < 1e-12 && lo <= min && max <= hi, "[{lo}, {hi}] vs nodes [{min}, {max}]");
+    assert_bounds_hold("grid f32", &grid::<f32>(EdgePolicy::Clamp), &mut rng, 8.0, 20_000);
+    // Edited nodes count once the planes are: until then the queries use the old planes.
+    let mut edited = grid::<f64>(EdgePolicy::Clamp);
+    edited.heights_mut()[100] = 3.0;
+    assert!(edited.elevation_bounds().unwrap().1 < 1.0);
+    edited.update_planes().unwrap();
+    assert!(edited.elevation_bounds().unwrap().1 >= 3.0);
+    edited.heights_mut()[7] = f64::NAN;
+    assert!(edited.update_planes().is_err());
+    assert_eq!(edited.elevation_bounds(), None, "no bounds from a non-finite node");
+}
+
+/// A surface that hides its bounds: the steps then take every block through the lanes.
+struct WithoutBounds<W>(W);
+
+impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithoutBounds<W> {
+    fn elevation(&self, x: T, z: T, time: T) -> Result<T, WaterError> {
+        self.0.elevation(x, z, time)
+    }
+    fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
+        self.0.elevations(points, time, out)
+    }
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.0.elevation_lanes(x, z, time, out)
+    }
+    fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
+        self.0.velocity(point, time)
+    }
+    fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
+        self.0.velocity_at(point, height, time)
+    }
+    fn uniform_velocity(&self) -> Option<Vector3<T>> {
+        self.0.uniform_velocity()
+    }
+}
+
+fn same_bits(a: &WaterForces<f64>, b: &WaterForces<f64>) -> bool {
+    let bits = |w: &WaterForces<f64>| {
+        let mut v: Vec<u64> = w.force.iter().chain(w.torque.iter()).map(|c| c.to_bits()).collect();
+        for (_, kind) in w.breakdown.kinds() {
+            v.extend(kind.force.iter().chain(kind.torque.iter()).map(|c| c.to_bits()));
+        }
+        v.extend([w.wetted_area.to_bits(), w.waterline_length.to_bits()]);
+        v
+    };
+    bits(a) == bits(b)
+}
+
+#[test]
+fn skipping_the_blocks_above_the_highest_water_changes_no_bit() {
+    let hull: OwnedHull<f64> = shapes::wigley(12.0, 1.4, 0.8, 0.5, 40, 10).unwrap();
+    let view = hull.as_hull();
+    let fluid = Fluid::sea_water();
+    let params = HydrodynamicParams::default();
+    let airy = AiryWaves::new([WaveComponent::new(0.3f64, 15.0, 0.4, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
+    let mut field = HeightField::allocate(97, 97, [-12.0, -12.0], 0.25, 0.0).unwrap();
+    field.follow(0.0, 0.0, &airy, 3.0).unwrap();
+    let mut rng = Rng(13);
+    let (mut with_bounds, mut without_bounds) = (Scratch::new(&view), Scratch::new(&view));
+    let highest: f64 = field.elevation_bounds().unwrap().1.max(airy.elevation_bounds().unwrap().1);
+    let mut poses_with_dry_parts = 0;
+    for step in 0..40 {
+        let heave = rng.range(-0.6, 0.3);
+        let pose = BodyPose::new(
+            Isometry3::new(
+                Vector3::new(rng.range(-1.0, 1.0), heave, rng.range(-1.0, 1.0)),
+                Vector3::new(rng.range(-0.3, 0.3), rng.range(-3.0, 3.0), rng.range(-0.2, 0.2)),
+            ),
+            view.properties().centroid,
+        );
+        let motion = BodyMotion {
+            linear_velocity: Vector3::new(rng.range(-3.0, 3.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)),
+            angular_velocity: Vector3::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.5, 0.5)),
+            mass: 4000.0,
+        };
+        // Not vacuous: part of the hull is above the highest water, where blocks are skipped.
+        let top = view.vertices().iter().map(|v| (pose.position * v).y).fold(f64::MIN, f64::max);
+        poses_with_dry_parts += usize::from(top > highest + 0.2);
+        let time = 3.0 + 0.05 * step as f64;
+        let grid_with =
+            with_bounds.compute_forces_without_pieces(&view, &pose, &motion, &field, time, 0.05, &fluid, &params);
+        let grid_without = without_bounds.compute_forces_without_pieces(
+            &view,
+            &pose,
+            &motion,
+            &WithoutBounds(&field),
+            time,
+            0.05,
+            &fluid,
+            &params,
+        );
+        assert!(same_bits(&grid_with.unwrap(), &grid_without.unwrap()), "grid, step {step}");
+        let a = with_bounds.compute_hydrostatics_without_pieces(&view, &pose, &airy, time, &fluid).unwrap();
+        let b = without_bounds
+            .compute_hydrostatics_without_pieces(&view, &pose, &WithoutBounds(&airy), time, &fluid)
+            .unwrap();
+        assert!(same_bits(&a, &b), "airy, step {step}");
+    }
+    assert!(poses_with_dry_parts >= 30, "{poses_with_dry_parts} of 40 poses reach above the water");
+}
