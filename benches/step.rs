@@ -10,10 +10,9 @@ use hull_core::clip::cut_hull;
 use hull_core::hydrostatics::sum_pressure;
 use hull_core::nalgebra::Vector3;
 use hull_core::step::prepare_vertices;
-use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent};
-use hull_core::water::{GerstnerWaves, HeightField, SeaState};
+use hull_core::water::{FlatWater, GerstnerWaves, SeaState, WaterSurface};
 use hull_core::{Fluid, Real, Scratch, shapes};
-use hull_validation::workload::{every_force, heeled_pose, icosphere};
+use hull_validation::workload::{bench_grid, bench_waves, every_force, heeled_pose, icosphere};
 use std::hint::black_box;
 
 /// Which hydrostatic step a bench times.
@@ -62,23 +61,16 @@ fn bench_step_sizes<T: Real, W: WaterSurface<T>>(
     group.finish();
 }
 
-fn airy(n: usize) -> AiryWaves<f32, Vec<WaveComponent<f32>>> {
-    let comps = (0..n)
-        .map(|k| WaveComponent::new(0.1, 4.0 + k as f32, 0.3 * k as f32, k as f32, None, 9.81).unwrap())
-        .collect();
-    AiryWaves::new(comps, 0.0, None).unwrap()
-}
-
 fn step(c: &mut Criterion) {
     bench_step::<f32, _>(c, "step/flat/f32", &FlatWater::new(0.0f32));
     bench_step::<f64, _>(c, "step/flat/f64", &FlatWater::new(0.0f64));
     for n in [1, 8, 32] {
-        bench_step::<f32, _>(c, &format!("step/airy{n}/f32"), &airy(n));
+        bench_step::<f32, _>(c, &format!("step/airy{n}/f32"), &bench_waves(n));
     }
     bench_step::<f32, _>(
         c,
         "step/gerstner4/f32",
-        &GerstnerWaves::new(airy(4).components().to_vec(), 0.0, 0.8).unwrap(),
+        &GerstnerWaves::new(bench_waves(4).components().to_vec(), 0.0, 0.8).unwrap(),
     );
     bench_step::<f32, _>(
         c,
@@ -86,8 +78,7 @@ fn step(c: &mut Criterion) {
         &SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).airy::<f32>(32).unwrap(),
     );
     // The seed's WaterController: a grid around the body, filled from the waves.
-    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
-    grid.follow(3.0, -2.0, &airy(8), 0.0).unwrap();
+    let grid = bench_grid();
     bench_step::<f32, _>(c, "step/heightfield/f32", &grid);
 }
 
@@ -133,9 +124,8 @@ fn no_pieces(c: &mut Criterion) {
     let sizes = [1, 3, 5];
     bench_step_sizes::<f32, _>(c, "no_pieces/flat/f32", &FlatWater::new(0.0f32), &sizes, 100, Step::NoPieces);
     bench_step_sizes::<f64, _>(c, "no_pieces/flat/f64", &FlatWater::new(0.0f64), &sizes, 100, Step::NoPieces);
-    bench_step_sizes::<f32, _>(c, "no_pieces/airy8/f32", &airy(8), &sizes, 100, Step::NoPieces);
-    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
-    grid.follow(3.0, -2.0, &airy(8), 0.0).unwrap();
+    bench_step_sizes::<f32, _>(c, "no_pieces/airy8/f32", &bench_waves(8), &sizes, 100, Step::NoPieces);
+    let grid = bench_grid();
     bench_step_sizes::<f32, _>(c, "no_pieces/heightfield/f32", &grid, &sizes, 100, Step::NoPieces);
     bench_step_sizes::<f32, _>(c, "no_pieces/large/f32", &FlatWater::new(0.0f32), &[6, 8], 10, Step::NoPieces);
 }
@@ -145,9 +135,9 @@ fn no_pieces(c: &mut Criterion) {
 /// velocity is queried at every vertex).
 fn all_forces(c: &mut Criterion) {
     all_forces_in(c, "step/all_forces/f32", &FlatWater::new(0.0f32), Step::WithPieces);
-    all_forces_in(c, "step/all_forces_airy8/f32", &airy(8), Step::WithPieces);
+    all_forces_in(c, "step/all_forces_airy8/f32", &bench_waves(8), Step::WithPieces);
     all_forces_in(c, "no_pieces/all_forces/f32", &FlatWater::new(0.0f32), Step::NoPieces);
-    all_forces_in(c, "no_pieces/all_forces_airy8/f32", &airy(8), Step::NoPieces);
+    all_forces_in(c, "no_pieces/all_forces_airy8/f32", &bench_waves(8), Step::NoPieces);
 }
 
 fn all_forces_in<W: WaterSurface<f32>>(c: &mut Criterion, name: &str, water: &W, step: Step) {

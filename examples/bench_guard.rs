@@ -12,7 +12,7 @@
 
 use hull_core::water::{FlatWater, HeightField};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
-use hull_validation::workload::{every_force, heeled_pose, icosphere};
+use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere};
 use std::hint::black_box;
 
 /// Calls per run (plus one warm-up); `scripts/bench-guard` divides by `ITERATIONS + 1`.
@@ -105,10 +105,8 @@ fn main() {
     let pose = heeled_pose::<f32>();
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
-    // A 65 × 65 grid at 0.1 m around the body, with a gentle swell (η = 0.05 sin x cos z).
-    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
-    grid.set_origin([3.0 - 3.2, -2.0 - 3.2]).unwrap();
-    grid.fill(|x, z| 0.05 * x.sin() * z.cos()).unwrap();
+    // The benches' grid: 65 × 65 at 0.1 m around the body, filled from 8 Airy components.
+    let grid = bench_grid();
     let (motion, params) = every_force::<f32>();
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {

@@ -7,9 +7,9 @@
 //! all of them, through `FloatingBodySet::update_world`) and the median of the per-round
 //! ratios.
 
-use hull_core::water::{FlatWater, HeightField, WaterSurface};
+use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{Fluid, Hull, HydrodynamicParams, Scratch};
-use hull_validation::workload::{every_force, heeled_pose, icosphere, wigley_fleet};
+use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere, wigley_fleet};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -80,9 +80,7 @@ fn main() {
         let flat = FlatWater::new(0.0f32);
         steps(&format!("hydrostatics, flat, {n}"), &view, &flat, false, calls);
         steps(&format!("every force, flat, {n}"), &view, &flat, true, calls / 3);
-        let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).unwrap();
-        grid.set_origin([3.0 - 3.2, -2.0 - 3.2]).unwrap();
-        grid.fill(|x, z| 0.05 * x.sin() * z.cos()).unwrap();
+        let grid = bench_grid();
         steps(&format!("hydrostatics, height field, {n}"), &view, &grid, false, calls);
     }
     let water = FlatWater::new(0.0f32);

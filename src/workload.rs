@@ -4,14 +4,34 @@
 //!
 //! An icosphere of radius 1 m, its centre 0.1 m above still water and heeled by
 //! (0.5, 0.3, 0.2) rad, so that about half of it is under water and many triangles are cut;
-//! for the hydrodynamic terms, every term on and the body moving ahead and sinking. And the
+//! for the hydrodynamic terms, every term on and the body moving ahead and sinking; the
+//! benches' waves and the grid filled from them. And the
 //! fleet of `benches/bodies.rs` and `examples/pieces_ab.rs`: Wigley boats through rapier.
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use hull_core::water::{AiryWaves, HeightField, WaveComponent};
 use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, OwnedHull, Real, shapes};
 use hull_rapier::{FloatingBodySet, HullSource};
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
+
+/// `n` Airy components of 0.1 m amplitude, wavelengths 4, 5, … m, headings 0.3 k rad and
+/// phases k rad: the benches' waves (8 of them reach ±0.8 m, about ±0.3 m most of the time).
+pub fn bench_waves(n: usize) -> AiryWaves<f32, Vec<WaveComponent<f32>>> {
+    let components = (0..n)
+        .map(|k| WaveComponent::new(0.1, 4.0 + k as f32, 0.3 * k as f32, k as f32, None, 9.81))
+        .collect::<Result<Vec<_>, _>>()
+        .expect("the benches' wave components are valid");
+    AiryWaves::new(components, 0.0, None).expect("the benches' waves are valid")
+}
+
+/// The seed's WaterController as the benches use it: a 65 × 65 grid at 0.1 m centred on the
+/// heeled pose's body, filled from [`bench_waves`]`(8)` at time 0.
+pub fn bench_grid() -> HeightField<f32, Vec<f32>> {
+    let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).expect("a 65 × 65 grid");
+    grid.follow(3.0, -2.0, &bench_waves(8), 0.0).expect("the grid samples finite waves");
+    grid
+}
 
 /// The heeled, half-submerged pose: at (3, 0.1, −2) m, Euler angles (0.5, 0.3, 0.2) rad,
 /// centre of mass at the body origin.

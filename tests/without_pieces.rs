@@ -228,6 +228,33 @@ fn bad_input_is_a_typed_error() {
     let mut buffers = vertex_buffers(&mut points2, &mut short_heights);
     let e = compute_hydrostatics_without_pieces(&hull, &pose, &airy, 0.0, &fluid, &mut buffers).unwrap_err();
     assert_eq!(e, StepError::BufferTooSmall { buffer: BufferKind::Heights, needed: n, got: n - 1 });
+    // The hydrostatics query the water from registers: no world points needed, none written.
+    let mut heights = vec![0.0; n];
+    let mut no_points = vertex_buffers(&mut [], &mut heights);
+    assert!(compute_hydrostatics_without_pieces(&hull, &pose, &airy, 0.0, &fluid, &mut no_points).is_ok());
+    // The water's velocity at the vertices needs their world points, and says so.
+    {
+        use hull_core::{BodyMotion, HydrodynamicParams, compute_forces_without_pieces};
+        let motion = BodyMotion {
+            linear_velocity: Vector3::new(2.0, 0.0, 0.0),
+            angular_velocity: Vector3::zeros(),
+            mass: 100.0,
+        };
+        let params = HydrodynamicParams::default();
+        let (mut points_rel, mut velocities) = (vec![Vector3::zeros(); n], vec![Vector3::zeros(); n]);
+        let mut history = vec![f64::NAN; hull.triangles().len()];
+        let mut buffers = StepBuffers {
+            points_ws: &mut [],
+            points_rel: &mut points_rel,
+            heights: &mut heights,
+            water_velocities: &mut velocities,
+            submerged: &mut [],
+            waterline: &mut [],
+            previous_flux: &mut history,
+        };
+        let e = compute_forces_without_pieces(&hull, &pose, &motion, &airy, 0.0, 0.01, &fluid, &params, &mut buffers);
+        assert_eq!(e.unwrap_err(), StepError::BufferTooSmall { buffer: BufferKind::PointsWorld, needed: n, got: 0 });
+    }
     // A grid the hull is outside of: the water's error, not a wrong force.
     let grid = HeightField::allocate(5, 5, [100.0, 100.0], 0.5, 0.0).unwrap();
     let mut scratch = Scratch::new(&hull);

@@ -466,6 +466,20 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                         h[corner][l] = per_vertex[indices[l] as usize];
                     }
                 }
+                // No corner under water: a dry block, skipped as in still water (the waves'
+                // bounds above catch only the blocks above the highest crest).
+                let mut wet = [0u32; LANES];
+                for corner in &h {
+                    for l in 0..LANES {
+                        wet[l] |= (corner[l] < zero) as u32;
+                    }
+                }
+                if wet.iter().fold(0, |a, &w| a | w) == 0 {
+                    if V::VISITS_DRY {
+                        hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                    }
+                    continue;
+                }
             }
         }
         let crossed = sum_whole(&block.corners, &block.area_vectors, &h, &mut whole_sums);

@@ -521,8 +521,11 @@ pub fn compute_hydrostatics<T: Real, W: WaterSurface<T> + ?Sized>(
 ///
 /// In still water ([`WaterSurface::uniform_elevation`]) the buffers are not touched, and
 /// may be empty. In other water the step queries the water once per vertex, as
-/// [`compute_hydrostatics`] does, into `buffers.points_ws` and `buffers.heights` (one per
-/// vertex; the other buffers are not used).
+/// [`compute_hydrostatics`] does, into `buffers.heights` (one per vertex; the other buffers,
+/// `buffers.points_ws` too, are not used: the world points are queried from registers, eight
+/// at a time, through [`WaterSurface::elevation_lanes`]). Blocks of triangles that lie wholly
+/// above [`WaterSurface::elevation_bounds`]' highest elevation, or whose corners are all
+/// above the water, are skipped.
 ///
 /// Errors: [`StepError::NoTriangleBlocks`] for a hull without blocks, and as
 /// [`compute_hydrostatics`].
@@ -568,8 +571,9 @@ impl<'a, T: Real> BodyFrame<'a, T> {
 
     /// The corner heights: linear in the body-frame position in still water,
     /// `h(v) = (G_y − η) + k · (v − G)` with `k = Rᵀ ŷ` (the world's up in the body frame);
-    /// otherwise, or with `per_vertex`, one water query per vertex into `points_ws` and
-    /// `heights`.
+    /// otherwise, or with `per_vertex` (the water's velocity is wanted at the vertices), one
+    /// water query per vertex into `heights`, and with `per_vertex` the world points into
+    /// `points_ws`.
     #[allow(clippy::too_many_arguments)]
     fn heights<'h, W: WaterSurface<T> + ?Sized>(
         &self,
@@ -602,22 +606,32 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             return Ok(HeightSource::Linear { k, h0 });
         }
         let n = hull.vertices().len();
-        check_len(BufferKind::PointsWorld, points_ws.len(), n)?;
+        if per_vertex {
+            check_len(BufferKind::PointsWorld, points_ws.len(), n)?;
+        }
         check_len(BufferKind::Heights, heights.len(), n)?;
-        let (points_ws, heights) = (&mut points_ws[..n], &mut heights[..n]);
+        let heights = &mut heights[..n];
         let (com_ws, center_of_mass) = (self.com_ws, pose.center_of_mass);
-        // Eight vertices at a time: rotated in lanes, queried while their points are fresh,
-        // and `h = (G_y − η) + r_y` from the rotated `y` still at hand.
+        // Eight vertices at a time: rotated in lanes, queried from the lanes, and
+        // `h = (G_y − η) + r_y` from the rotated `y` still at hand. The world points are
+        // stored only for the water's velocity per vertex.
         let mut finite = true;
         let (vertex_chunks, vertex_rest) = hull.vertices().as_chunks::<LANES>();
-        let (ws_chunks, ws_rest) = points_ws.as_chunks_mut::<LANES>();
+        let (ws_chunks, ws_rest) = match per_vertex {
+            true => points_ws[..n].as_chunks_mut::<LANES>(),
+            false => (&mut [][..], &mut [][..]),
+        };
         let (height_chunks, height_rest) = heights.as_chunks_mut::<LANES>();
-        for ((vertices, ws), h) in vertex_chunks.iter().zip(ws_chunks).zip(height_chunks) {
+        for (c, (vertices, h)) in vertex_chunks.iter().zip(height_chunks).enumerate() {
             let [x, y, z] = rotate_lanes(vertices, &center_of_mass, r);
             let (mut world_x, mut world_z) = ([T::zero(); LANES], [T::zero(); LANES]);
             for l in 0..LANES {
-                ws[l] = com_ws + Vector3::new(x[l], y[l], z[l]);
-                (world_x[l], world_z[l]) = (ws[l].x, ws[l].z);
+                (world_x[l], world_z[l]) = (com_ws.x + x[l], com_ws.z + z[l]);
+            }
+            if let Some(ws) = ws_chunks.get_mut(c) {
+                for l in 0..LANES {
+                    ws[l] = com_ws + Vector3::new(x[l], y[l], z[l]);
+                }
             }
             water.elevation_lanes(&world_x, &world_z, time, h)?;
             for l in 0..LANES {
@@ -625,13 +639,17 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                 h[l] = (com_ws.y - h[l]) + y[l];
             }
         }
+        let mut rest_points = [Point3::origin(); LANES];
         let mut rest_y = [T::zero(); LANES];
-        for ((v, ws), y) in vertex_rest.iter().zip(ws_rest.iter_mut()).zip(rest_y.iter_mut()) {
+        for (l, v) in vertex_rest.iter().enumerate() {
             let rotated = rotate_one(v, &center_of_mass, r);
-            *ws = com_ws + rotated;
-            *y = rotated.y;
+            (rest_points[l], rest_y[l]) = (com_ws + rotated, rotated.y);
         }
-        water.elevations(ws_rest, time, height_rest)?;
+        let rest_points = &rest_points[..vertex_rest.len()];
+        if per_vertex {
+            ws_rest.copy_from_slice(rest_points);
+        }
+        water.elevations(rest_points, time, height_rest)?;
         for (h, y) in height_rest.iter_mut().zip(rest_y) {
             finite &= h.is_finite();
             *h = (com_ws.y - *h) + y;
@@ -678,9 +696,10 @@ impl<'a, T: Real> BodyFrame<'a, T> {
 /// (`Rᵀ v`), the terms summed there, and every wrench turned back (`R F`, `R τ`): the
 /// formulas do not depend on the frame. Buffers: `buffers.previous_flux` as in
 /// [`compute_forces`] (the same history, so the two steps can be mixed on one body); in
-/// water that is not still, `buffers.points_ws` and `buffers.heights` (one per vertex); with
-/// a hydrodynamic term on, `buffers.points_rel` (one per vertex, written with the body-frame
-/// `v − G`), and in water whose velocity is not uniform `buffers.water_velocities`.
+/// water that is not still, `buffers.heights` (one per vertex); with a hydrodynamic term on,
+/// `buffers.points_rel` (one per vertex, written with the body-frame `v − G`), and in water
+/// whose velocity is not uniform, for the terms that read it, `buffers.water_velocities` and
+/// `buffers.points_ws` (the vertices' world points).
 ///
 /// Errors as [`compute_forces`], and [`StepError::NoTriangleBlocks`] for a hull without
 /// blocks.

@@ -206,10 +206,9 @@ impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
             planes: &self.storage.as_ref()[self.nx * self.nz..],
             // Cell numbers in `i32` and node indices exact in `T`: every grid that fits in
             // memory in practice; a larger one takes the per-point query.
-            lanes_fit: self.nx <= LARGEST_LANE_GRID && self.nz <= LARGEST_LANE_GRID && {
-                let cells = (self.nx - 1) * (self.nz - 1);
-                cells <= (i32::MAX as usize - 6) / 6
-            },
+            lanes_fit: self.nx <= LARGEST_LANE_GRID
+                && self.nz <= LARGEST_LANE_GRID
+                && (self.nx - 1).saturating_mul(self.nz - 1) < LARGEST_LANE_GRID / 2,
         }
     }
 
@@ -231,11 +230,13 @@ struct GridLookup<'a, T> {
     row: usize,
     clamp: bool,
     planes: &'a [T],
-    /// Whether [`GridLookup::query_lanes`] may serve this grid (its `i32` arithmetic is exact).
+    /// Whether [`GridLookup::query_lanes`] may serve this grid: node and plane numbers below
+    /// `2²³`, where its floats hold them exactly (grids up to about 2 000 × 2 000 nodes).
     lanes_fit: bool,
 }
 
-/// The most nodes along an axis for the batched query: its floor needs `f_x, f_z < 2²³`.
+/// The bound on node and plane numbers of the batched query: its floor needs values below
+/// `2²³`.
 const LARGEST_LANE_GRID: usize = 1 << 23;
 
 impl<T: Real> GridLookup<'_, T> {
@@ -290,20 +291,26 @@ impl<T: Real> GridLookup<'_, T> {
         if !inside {
             return false;
         }
-        let (last_i, last_j, row) = (self.last_i as i32, self.last_j as i32, self.row as i32);
-        let (mut u, mut v, mut cell) = ([zero; QUERY_LANES], [zero; QUERY_LANES], [0i32; QUERY_LANES]);
+        let (last_i, last_j) = (self.last_i as i32, self.last_j as i32);
+        let (row, two) = (T::of_i32(self.row as i32), T::lit(2.0));
+        let (mut u, mut v, mut slot) = ([zero; QUERY_LANES], [zero; QUERY_LANES], [0i32; QUERY_LANES]);
         for l in 0..QUERY_LANES {
             // 0 ≤ fx ≤ n_x − 1 < 2²³ here (checked above and by `lanes_fit`).
             let i = fx[l].floor_to_i32_in_range().min(last_i);
             let j = fz[l].floor_to_i32_in_range().min(last_j);
-            u[l] = fx[l] - T::of_i32(i);
-            v[l] = fz[l] - T::of_i32(j);
-            cell[l] = 6 * (i * row + j) + if u[l] >= v[l] { 0 } else { 3 };
+            let (i, j) = (T::of_i32(i), T::of_i32(j));
+            u[l] = fx[l] - i;
+            v[l] = fz[l] - j;
+            // The plane's number among the cells' triangles, 2 (i row + j) + (upper): in
+            // floats, exact below 2²³ (`lanes_fit`), which vectorise where an `i32`
+            // multiplication does not on baseline x86-64.
+            let upper = if u[l] >= v[l] { zero } else { T::one() };
+            slot[l] = ((i * row + j) * two + upper).floor_to_i32_in_range();
         }
+        let (planes, _) = self.planes.as_chunks::<3>();
         let mut c = [[zero; QUERY_LANES]; 3];
         for l in 0..QUERY_LANES {
-            let at = cell[l] as usize;
-            let plane = &self.planes[at..at + 3];
+            let plane = &planes[slot[l] as usize];
             (c[0][l], c[1][l], c[2][l]) = (plane[0], plane[1], plane[2]);
         }
         for l in 0..QUERY_LANES {
