@@ -658,10 +658,11 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             speed[l] = s2.sqrt();
             v_normal[l] = vx * nx + vy * ny + vz * nz;
         }
-        // The sums are copied out of `self` and back: written through `self` they could alias
-        // what the loop reads (as far as the compiler knows), which keeps it from vectorising.
-        if self.params.viscous.is_some() {
-            let mut sums = self.lanes[0];
+        // The loops below read only the locals above; the sums are borrowed from `self` field
+        // by field (a copy out and back cost a 192-byte copy each way per batch).
+        let params = self.params;
+        if params.viscous.is_some() {
+            let sums = &mut self.lanes[0];
             for l in 0..LANES {
                 let tx = v[0][l] - n[0][l] * v_normal[l];
                 let ty = v[1][l] - n[1][l] * v_normal[l];
@@ -669,9 +670,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
                 let k = if t_norm > zero && norm[l] > zero { area[l] * speed_sq[l] / t_norm } else { zero };
                 let (fx, fy, fz) = (tx * k, ty * k, tz * k);
-                add_wrench_lane(&mut sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
+                add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
-            self.lanes[0] = sums;
             // The wetted surface's extent along the flow, over the pieces' corners; lanes past
             // `count` keep the empty range (and empty lanes repeat a live lane's corners).
             let d = self.flow_direction;
@@ -705,14 +705,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             g_cross_n[2][l] = g[0][l] * n[1][l] - g[1][l] * n[0][l];
             cos[l] = if speed[l] > zero && norm[l] > zero { v_normal[l] / speed[l] } else { zero };
         }
-        for (term, (params, inverse_reference_speed)) in [
-            (&self.params.pressure_drag, self.inverse_reference_speed[0]),
-            (&self.params.suction, self.inverse_reference_speed[1]),
+        for (term, (face, inverse_reference_speed)) in [
+            (&params.pressure_drag, self.inverse_reference_speed[0]),
+            (&params.suction, self.inverse_reference_speed[1]),
         ]
         .into_iter()
         .enumerate()
         {
-            let Some(p) = params else { continue };
+            let Some(p) = face else { continue };
             let (linear, quadratic) = (p.linear, p.quadratic);
             let drag = term == 0;
             let mut falloff = [zero; LANES];
@@ -720,7 +720,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 falloff[l] = cos[l].abs();
             }
             FalloffKind::of(p.falloff).apply(&mut falloff);
-            let mut sums = self.lanes[term + 1];
+            let sums = &mut self.lanes[term + 1];
             for l in 0..LANES {
                 let acts = if drag { cos[l] > zero } else { cos[l] < zero };
                 let s = speed[l] * inverse_reference_speed;
@@ -741,15 +741,15 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 sums[4][l] += g_cross_n[1][l] * signed;
                 sums[5][l] += g_cross_n[2][l] * signed;
             }
-            self.lanes[term + 1] = sums;
         }
         let slamming = self.params.slamming.is_some();
         if !slamming && self.wind.is_none() {
             return;
         }
         for (l, entry) in entries.iter().enumerate().take(count) {
-            let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
-            let velocity = Vector3::new(v[0][l], v[1][l], v[2][l]);
+            // Built where a branch needs them (building them first cost as much as the rest).
+            let at = || Vector3::new(g[0][l], g[1][l], g[2][l]);
+            let velocity = || Vector3::new(v[0][l], v[1][l], v[2][l]);
             let flux = area[l] * v_normal[l];
             match entry.kind {
                 LaneKind::Empty => {}
@@ -759,7 +759,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                     if slamming {
                         let previous = core::mem::replace(&mut self.previous_flux[entry.triangle], flux);
                         if area[l] > zero && speed[l] > zero && cos[l] > zero {
-                            self.slam(flux, previous, area[l], area[l], speed[l], cos[l], &velocity, &at);
+                            self.slam(flux, previous, area[l], area[l], speed[l], cos[l], &velocity(), &at());
                         }
                     }
                 }
@@ -767,8 +767,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                     let sums = &mut self.triangle;
                     sums.flux += flux;
                     sums.area += area[l];
-                    sums.moment += at * area[l];
-                    sums.velocity += velocity * area[l];
+                    sums.moment += at() * area[l];
+                    sums.velocity += velocity() * area[l];
                     if entry.kind == LaneKind::LastPiece {
                         self.end_cut_triangle(entry.triangle, entry.vertices);
                     }
