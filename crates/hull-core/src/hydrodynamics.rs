@@ -603,7 +603,11 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     /// triangle's corners (for a triangle submerged whole, their mean). Then, per entry, the
     /// slamming history: a triangle submerged whole is its own single piece; the pieces of a
     /// cut triangle are summed until its last one ([`Self::end_cut_triangle`]).
-    #[inline(always)]
+    ///
+    /// Not inlined: inside the block pass the compiler vectorises less of it (the every-force
+    /// step without pieces took 161 instead of 145 instructions per triangle, by
+    /// `scripts/bench-guard`; with pieces 225 instead of 205). A call per eight pieces.
+    #[inline(never)]
     pub(crate) fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
         let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
         let zero = T::zero();
