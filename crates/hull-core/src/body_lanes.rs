@@ -561,10 +561,14 @@ fn hand_over_whole<T: Real, V: PassVisitor<T>>(
     let mut whole = *whole;
     let mut entries = [LaneEntry::EMPTY; LANES];
     let mut live = None;
+    let with_vertices = visitor.reads_whole_vertices();
     for l in 0..LANES {
         whole[l] &= l < lanes;
         if whole[l] {
-            let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
+            let vertices = match with_vertices {
+                true => [0, 1, 2].map(|c| block.vertices[c][l] as usize),
+                false => [0; 3],
+            };
             entries[l] = LaneEntry { triangle: block.triangles[l] as usize, vertices, kind: LaneKind::Whole };
             live = live.or(Some(l));
         }

@@ -672,7 +672,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let ty = v[1][l] - n[1][l] * v_normal[l];
                 let tz = v[2][l] - n[2][l] * v_normal[l];
                 let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
-                let k = if t_norm > zero && norm[l] > zero { area[l] * speed_sq[l] / t_norm } else { zero };
+                let k = if (t_norm > zero) & (norm[l] > zero) { area[l] * speed_sq[l] / t_norm } else { zero };
                 let (fx, fy, fz) = (tx * k, ty * k, tz * k);
                 add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
@@ -707,7 +707,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             g_cross_n[0][l] = g[1][l] * n[2][l] - g[2][l] * n[1][l];
             g_cross_n[1][l] = g[2][l] * n[0][l] - g[0][l] * n[2][l];
             g_cross_n[2][l] = g[0][l] * n[1][l] - g[1][l] * n[0][l];
-            cos[l] = if speed[l] > zero && norm[l] > zero { v_normal[l] / speed[l] } else { zero };
+            cos[l] = if (speed[l] > zero) & (norm[l] > zero) { v_normal[l] / speed[l] } else { zero };
         }
         for (term, (face, inverse_reference_speed)) in [
             (&params.pressure_drag, self.inverse_reference_speed[0]),
@@ -746,39 +746,65 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 sums[5][l] += g_cross_n[2][l] * signed;
             }
         }
-        let slamming = self.params.slamming.is_some();
-        if !slamming && self.wind.is_none() {
+        // Built where a branch needs them (building them for every lane cost as much as the
+        // rest of the loop).
+        let at = |l: usize| Vector3::new(g[0][l], g[1][l], g[2][l]);
+        let velocity = |l: usize| Vector3::new(v[0][l], v[1][l], v[2][l]);
+        let mut flux = [zero; LANES];
+        for l in 0..LANES {
+            flux[l] = area[l] * v_normal[l];
+        }
+        // A triangle submerged whole is its own single piece (and has no dry part for the
+        // wind): its history is swapped here, and it slams only where its flux grew, at a
+        // speed into the water; the few that do are found in lanes (NaN, no history, compares
+        // false) and go through the scalar formula.
+        let slamming = params.slamming.is_some();
+        let mut pieces = false;
+        let mut previous = [T::lit(f64::NAN); LANES];
+        for (l, entry) in entries.iter().enumerate().take(count) {
+            match entry.kind {
+                LaneKind::Whole if slamming => {
+                    previous[l] = core::mem::replace(&mut self.previous_flux[entry.triangle], flux[l]);
+                }
+                LaneKind::Piece | LaneKind::LastPiece => pieces = true,
+                _ => {}
+            }
+        }
+        if slamming {
+            let mut hits = 0u32;
+            for l in 0..LANES {
+                let hit = (flux[l] > previous[l]) & (area[l] > zero) & (speed[l] > zero) & (cos[l] > zero);
+                hits |= (hit as u32) << l;
+            }
+            while hits != 0 {
+                let l = hits.trailing_zeros() as usize;
+                hits &= hits - 1;
+                self.slam(flux[l], previous[l], area[l], area[l], speed[l], cos[l], &velocity(l), &at(l));
+            }
+        }
+        if !pieces || (!slamming && self.wind.is_none()) {
             return;
         }
+        // The pieces of cut triangles: summed until the triangle's last one.
         for (l, entry) in entries.iter().enumerate().take(count) {
-            // Built where a branch needs them (building them first cost as much as the rest).
-            let at = || Vector3::new(g[0][l], g[1][l], g[2][l]);
-            let velocity = || Vector3::new(v[0][l], v[1][l], v[2][l]);
-            let flux = area[l] * v_normal[l];
-            match entry.kind {
-                LaneKind::Empty => {}
-                // A triangle submerged whole: its own single piece, and no dry part for the
-                // wind.
-                LaneKind::Whole => {
-                    if slamming {
-                        let previous = core::mem::replace(&mut self.previous_flux[entry.triangle], flux);
-                        if area[l] > zero && speed[l] > zero && cos[l] > zero {
-                            self.slam(flux, previous, area[l], area[l], speed[l], cos[l], &velocity(), &at());
-                        }
-                    }
-                }
-                LaneKind::Piece | LaneKind::LastPiece => {
-                    let sums = &mut self.triangle;
-                    sums.flux += flux;
-                    sums.area += area[l];
-                    sums.moment += at() * area[l];
-                    sums.velocity += velocity() * area[l];
-                    if entry.kind == LaneKind::LastPiece {
-                        self.end_cut_triangle(entry.triangle, entry.vertices);
-                    }
+            if matches!(entry.kind, LaneKind::Piece | LaneKind::LastPiece) {
+                let sums = &mut self.triangle;
+                sums.flux += flux[l];
+                sums.area += area[l];
+                sums.moment += at(l) * area[l];
+                sums.velocity += velocity(l) * area[l];
+                if entry.kind == LaneKind::LastPiece {
+                    self.end_cut_triangle(entry.triangle, entry.vertices);
                 }
             }
         }
+    }
+
+    /// Whether a triangle submerged whole needs its vertices: for the water's velocity at
+    /// its centroid, interpolated from theirs.
+    #[inline(always)]
+    pub(crate) fn reads_whole_vertices(&self) -> bool {
+        matches!(self.water_velocity, WaterVelocity::PerVertex(_))
     }
 
     /// The slamming force on a hull triangle whose wetted part (area `wet_area`, centroid

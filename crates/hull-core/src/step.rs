@@ -287,6 +287,11 @@ pub(crate) trait PassVisitor<T: Real> {
         offset: &Vector3<T>,
         dry: &[T; LANES],
     );
+    /// Whether the entries of triangles submerged whole need their vertex indices (the
+    /// water's velocity per vertex); without, the block pass leaves them zero.
+    fn reads_whole_vertices(&self) -> bool {
+        true
+    }
 }
 
 impl<T: Real> PassVisitor<T> for () {
@@ -330,6 +335,10 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         dry: &[T; LANES],
     ) {
         HydrodynamicPass::dry_lanes(self, triangles, area_vectors, corners, offset, dry);
+    }
+    #[inline(always)]
+    fn reads_whole_vertices(&self) -> bool {
+        HydrodynamicPass::reads_whole_vertices(self)
     }
 }
 
