@@ -227,3 +227,38 @@ fn skipping_the_blocks_above_the_highest_water_changes_no_bit() {
     }
     assert!(poses_with_dry_parts >= 30, "{poses_with_dry_parts} of 40 poses reach above the water");
 }
+
+/// A surface whose bounds say 0.1 m while it rises to 0.3 m: the steps without pieces, which
+/// would skip blocks on its word, report it instead of a wrong force.
+struct LyingBounds(AiryWaves<f64, [WaveComponent<f64>; 1]>);
+
+impl WaterSurface<f64> for LyingBounds {
+    fn elevation(&self, x: f64, z: f64, time: f64) -> Result<f64, WaterError> {
+        self.0.elevation(x, z, time)
+    }
+    fn elevation_bounds(&self) -> Option<(f64, f64)> {
+        Some((-0.1, 0.1))
+    }
+}
+
+#[test]
+fn a_surface_above_its_own_bounds_is_an_error() {
+    use hull_core::{StepError, WaterError as E};
+    let hull: OwnedHull<f64> = shapes::icosphere(1.0, 3).unwrap();
+    let view = hull.as_hull();
+    let fluid = Fluid::sea_water();
+    let water =
+        LyingBounds(AiryWaves::new([WaveComponent::new(0.3, 10.0, 0.0, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap());
+    let pose = BodyPose::new(Isometry3::translation(0.0, 0.0, 0.0), Point3::origin());
+    let mut scratch = Scratch::new(&view);
+    let e = scratch.compute_hydrostatics_without_pieces(&view, &pose, &water, 0.0, &fluid).unwrap_err();
+    let StepError::Water(E::AboveElevationBounds { vertex, elevation, highest }) = e else { panic!("{e:?}") };
+    assert_eq!(highest, 0.1);
+    assert!(elevation > 0.1, "{elevation}");
+    // The vertex named is the first one whose elevation exceeds the bound.
+    let first = view.vertices().iter().position(|v| water.elevation(v.x, v.z, 0.0).unwrap() > 0.1);
+    assert_eq!(Some(vertex), first);
+    assert!(e.to_string().contains("elevation_bounds"), "{e}");
+    // The steps with pieces do not use the bounds: they answer.
+    assert!(scratch.compute_hydrostatics(&view, &pose, &water, 0.0, &fluid).is_ok());
+}

@@ -145,6 +145,17 @@ pub enum WaterError {
         /// Entries given.
         got: usize,
     },
+    /// The surface answered an elevation above the highest of its own
+    /// [`WaterSurface::elevation_bounds`](crate::water::WaterSurface::elevation_bounds), which
+    /// the steps without pieces rely on to skip dry blocks.
+    AboveElevationBounds {
+        /// The hull vertex queried.
+        vertex: usize,
+        /// The elevation the surface gave there, m.
+        elevation: f64,
+        /// The highest its bounds allow, m.
+        highest: f64,
+    },
 }
 
 impl fmt::Display for WaterError {
@@ -161,6 +172,11 @@ impl fmt::Display for WaterError {
             Self::BufferTooSmall { needed, got } => {
                 write!(f, "water buffer too small: needs {needed} entries, got {got}")
             }
+            Self::AboveElevationBounds { vertex, elevation, highest } => write!(
+                f,
+                "the water surface gave elevation {elevation} at hull vertex {vertex}, above the highest \
+                 {highest} of its own elevation_bounds (fix the bounds, or return None)"
+            ),
         }
     }
 }

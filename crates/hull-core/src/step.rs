@@ -22,7 +22,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use crate::Real;
 use crate::body_lanes::{self, HeightFloor, HeightSource};
 use crate::clip::{SubmergedTriangle, TriangleCut, WaterlineSegment, check_len, cut_triangle};
-use crate::error::{BufferKind, StepError};
+use crate::error::{BufferKind, StepError, WaterError};
 use crate::hull::Hull;
 use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
@@ -250,6 +250,32 @@ fn rotate_one<T: Real>(vertex: &Point3<T>, center_of_mass: &Point3<T>, rotation:
     let d = vertex - center_of_mass;
     let row = |r: usize| rotation[(r, 0)] * d.x + rotation[(r, 1)] * d.y + rotation[(r, 2)] * d.z;
     Vector3::new(row(0), row(1), row(2))
+}
+
+/// The error for an elevation above the surface's own highest bound: the first vertex where
+/// it happens, found again by querying the vertices one by one (off the hot path).
+#[cold]
+fn elevation_above_bounds<T: Real, W: WaterSurface<T> + ?Sized>(
+    hull: &Hull<'_, T>,
+    pose: &BodyPose<T>,
+    rotation: &nalgebra::Matrix3<T>,
+    com_ws: Point3<T>,
+    water: &W,
+    time: T,
+    highest: T,
+) -> StepError {
+    for (vertex, v) in hull.vertices().iter().enumerate() {
+        let p = com_ws + rotate_one(v, &pose.center_of_mass, rotation);
+        if let Ok(elevation) = water.elevation(p.x, p.z, time)
+            && elevation > highest
+        {
+            let (elevation, highest) = (elevation.to_f64(), highest.to_f64());
+            return StepError::Water(WaterError::AboveElevationBounds { vertex, elevation, highest });
+        }
+    }
+    // The batched query answered above the bound where the point query does not.
+    let highest = highest.to_f64();
+    StepError::Water(WaterError::AboveElevationBounds { vertex: 0, elevation: f64::NAN, highest })
 }
 
 /// The error for the first non-finite water elevation, when `finite` says there is one:
@@ -623,8 +649,11 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         let (com_ws, center_of_mass) = (self.com_ws, pose.center_of_mass);
         // Eight vertices at a time: rotated in lanes, queried from the lanes, and
         // `h = (G_y − η) + r_y` from the rotated `y` still at hand. The world points are
-        // stored only for the water's velocity per vertex.
+        // stored only for the water's velocity per vertex. The highest elevation seen is
+        // checked against the surface's bounds, which the block pass trusts.
+        let bounds = water.elevation_bounds();
         let mut finite = true;
+        let mut highest_seen = [T::min_value().unwrap_or(T::zero()); LANES];
         let (vertex_chunks, vertex_rest) = hull.vertices().as_chunks::<LANES>();
         let (ws_chunks, ws_rest) = match per_vertex {
             true => points_ws[..n].as_chunks_mut::<LANES>(),
@@ -645,6 +674,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             water.elevation_lanes(&world_x, &world_z, time, h)?;
             for l in 0..LANES {
                 finite &= h[l].is_finite();
+                highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
                 h[l] = (com_ws.y - h[l]) + y[l];
             }
         }
@@ -659,12 +689,18 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             ws_rest.copy_from_slice(rest_points);
         }
         water.elevations(rest_points, time, height_rest)?;
-        for (h, y) in height_rest.iter_mut().zip(rest_y) {
+        for (l, (h, y)) in height_rest.iter_mut().zip(rest_y).enumerate() {
             finite &= h.is_finite();
+            highest_seen[l] = if *h > highest_seen[l] { *h } else { highest_seen[l] };
             *h = (com_ws.y - *h) + y;
         }
         first_non_finite_elevation(finite, heights)?;
-        let floor = water.elevation_bounds().map(|(_, highest)| {
+        if let Some((_, highest)) = bounds
+            && highest_seen.iter().any(|&eta| eta > highest)
+        {
+            return Err(elevation_above_bounds(hull, pose, &self.rotation, com_ws, water, time, highest));
+        }
+        let floor = bounds.map(|(_, highest)| {
             // Every h is (G_y − η) + k · (v − G) ≥ (G_y − η_max) + k · (O − G) + k · (v − O),
             // each side rounded on numbers up to |G_y| + |η_max| + max |k · (v − G)|.
             let properties = hull.properties();

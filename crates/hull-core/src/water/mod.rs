@@ -42,8 +42,10 @@ pub trait WaterSurface<T: Real> {
 
     /// The elevation under each of `points` (their `y` is ignored): `out[i] = η(xᵢ, zᵢ, t)`.
     ///
-    /// The solver calls this once per step with every hull vertex, so an implementation can
-    /// vectorise it. The default loops over [`WaterSurface::elevation`]. Errors with
+    /// The steps with pieces call this once per step with every hull vertex, so an
+    /// implementation can vectorise it (the steps without pieces call
+    /// [`WaterSurface::elevation_lanes`] for eight at a time, and this for the last few).
+    /// The default loops over [`WaterSurface::elevation`]. Errors with
     /// [`WaterError::BufferTooSmall`] when `out` is shorter than `points`.
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
         if out.len() < points.len() {
