@@ -7,12 +7,16 @@
 //! `no_pieces_heightfield`, `compute_hydrostatics_without_pieces` in either water; with
 //! `all_no_pieces`, `compute_forces_without_pieces` with every term on) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
-//! after one warm-up call. `scripts/bench-guard` counts only the instructions inside the
-//! `guarded_*` functions (`--toggle-collect`) and divides by calls × triangles.
+//! after one warm-up call; with `fleet`, `FloatingBodySet::update_world` on the 100 Wigley
+//! boats of `benches/bodies.rs` (1 498 triangles each, every force on, no pieces kept).
+//! `scripts/bench-guard` counts only the instructions inside the `guarded_*` functions
+//! (`--toggle-collect`) and divides by the calls × triangles this prints.
 
 use hull_core::water::{FlatWater, HeightField};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
-use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere};
+use hull_rapier::FloatingBodySet;
+use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere, wigley_fleet};
+use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
 
 /// Calls per run (plus one warm-up); `scripts/bench-guard` divides by `ITERATIONS + 1`.
@@ -94,8 +98,23 @@ fn guarded_forces(
     s.compute_forces(h, p, m, w, 0.0, 1.0 / 60.0, f, params).unwrap()
 }
 
+/// The fleet's water forces for one frame.
+#[inline(never)]
+fn guarded_fleet(floating: &mut FloatingBodySet, world: &mut PhysicsWorld, water: &FlatWater<f32>) {
+    floating.update_world(world, water);
+}
+
 fn main() {
     let mode = std::env::args().nth(1).unwrap_or_else(|| "hydrostatics".into());
+    if mode == "fleet" {
+        let (mut world, mut floating) = wigley_fleet(100, false, HydrodynamicParams::default());
+        let water = FlatWater::new(0.0f32);
+        for _ in 0..=ITERATIONS {
+            guarded_fleet(&mut floating, &mut world, black_box(&water));
+        }
+        println!("{} triangles, {} calls", 100 * 1498, ITERATIONS + 1);
+        return;
+    }
     // The icosphere's subdivision level (20 · 4^s triangles): 5 for the guard; smaller ones
     // show the per-call costs when profiling by hand.
     let subdivisions = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(5);
