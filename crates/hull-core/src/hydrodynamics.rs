@@ -647,6 +647,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         let mut v = [[zero; LANES]; 3];
         let (mut area, mut speed_sq, mut speed, mut v_normal) =
             ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
+        // cos θ = v̂·n (pressure drag where it is positive, suction where negative) and g × n,
+        // in the same loop.
+        let mut cos = [zero; LANES];
+        let mut g_cross_n = [[zero; LANES]; 3];
         for l in 0..LANES {
             let (gx, gy, gz) = (g[0][l], g[1][l], g[2][l]);
             let inverse = if norm[l] > zero { one / norm[l] } else { zero };
@@ -661,6 +665,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             speed_sq[l] = s2;
             speed[l] = s2.sqrt();
             v_normal[l] = vx * nx + vy * ny + vz * nz;
+            g_cross_n[0][l] = gy * nz - gz * ny;
+            g_cross_n[1][l] = gz * nx - gx * nz;
+            g_cross_n[2][l] = gx * ny - gy * nx;
+            cos[l] = if (speed[l] > zero) & (norm[l] > zero) { v_normal[l] / speed[l] } else { zero };
         }
         // The loops below read only the locals above; the sums are borrowed from `self` field
         // by field (a copy out and back cost a 192-byte copy each way per batch).
@@ -687,8 +695,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                         + corners[3 * corner + 2][l] * d.z;
                     // Plain comparisons: the projections are finite, so NaN rules need no code.
                     let live = l < count;
-                    lo[l] = if live && s < lo[l] { s } else { lo[l] };
-                    hi[l] = if live && s > hi[l] { s } else { hi[l] };
+                    lo[l] = if live & (s < lo[l]) { s } else { lo[l] };
+                    hi[l] = if live & (s > hi[l]) { s } else { hi[l] };
                 }
             }
             for l in 0..LANES {
@@ -699,15 +707,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                     self.flow_extent.1 = hi[l];
                 }
             }
-        }
-        // cos θ = v̂·n: pressure drag where it is positive, suction where negative.
-        let mut cos = [zero; LANES];
-        let mut g_cross_n = [[zero; LANES]; 3];
-        for l in 0..LANES {
-            g_cross_n[0][l] = g[1][l] * n[2][l] - g[2][l] * n[1][l];
-            g_cross_n[1][l] = g[2][l] * n[0][l] - g[0][l] * n[2][l];
-            g_cross_n[2][l] = g[0][l] * n[1][l] - g[1][l] * n[0][l];
-            cos[l] = if (speed[l] > zero) & (norm[l] > zero) { v_normal[l] / speed[l] } else { zero };
         }
         for (term, (face, inverse_reference_speed)) in [
             (&params.pressure_drag, self.inverse_reference_speed[0]),
