@@ -95,7 +95,6 @@ impl<T: Real> WaveComponent<T> {
     }
 }
 
-/// Checks every component ([`WaveComponent::is_valid`]).
 /// Bounds on `η = mean + Σ aᵢ cos θᵢ` (Airy and Gerstner): `mean ± Σ aᵢ`, widened by the
 /// rounding of a sum of that many terms.
 pub(crate) fn wave_elevation_bounds<T: Real>(mean: T, components: &[WaveComponent<T>]) -> Option<(T, T)> {
@@ -104,6 +103,7 @@ pub(crate) fn wave_elevation_bounds<T: Real>(mean: T, components: &[WaveComponen
     (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
 }
 
+/// Checks every component ([`WaveComponent::is_valid`]).
 pub(crate) fn require_valid_components<T: Real>(components: &[WaveComponent<T>]) -> Result<(), WaterError> {
     require(
         components.iter().all(WaveComponent::is_valid),
