@@ -204,8 +204,8 @@ impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
             row: self.nz - 1,
             clamp: self.edge == EdgePolicy::Clamp,
             planes: &self.storage.as_ref()[self.nx * self.nz..],
-            // Cell numbers in `i32` and node indices exact in `T`: every grid that fits in
-            // memory in practice; a larger one takes the per-point query.
+            // Node and plane numbers below 2²³, exact in the floats of the batched query:
+            // grids up to about 2 000 × 2 000 nodes; a larger one takes the per-point query.
             lanes_fit: self.nx <= LARGEST_LANE_GRID
                 && self.nz <= LARGEST_LANE_GRID
                 && (self.nx - 1).saturating_mul(self.nz - 1) < LARGEST_LANE_GRID / 2,
@@ -273,9 +273,10 @@ impl<T: Real> GridLookup<'_, T> {
     /// ask each point alone (which reports the error or clamps).
     ///
     /// The same arithmetic as the per-point query, so the same heights to the bit: the cell
-    /// and the position in it by lane (truncation and `i32` cell numbers, which vectorise
-    /// where `i64` does not), the three plane coefficients gathered per lane, the plane
-    /// evaluated by lane.
+    /// and the position in it by lane (the floor by [`Real::floor_to_i32_in_range`] and the
+    /// plane's number in floats, which vectorise where a float-to-integer conversion and an
+    /// integer multiplication do not on baseline x86-64), the three plane coefficients
+    /// gathered per lane, the plane evaluated by lane.
     #[inline(always)]
     fn query_lanes(&self, x: &[T; QUERY_LANES], z: &[T; QUERY_LANES], out: &mut [T; QUERY_LANES]) -> bool {
         let zero = T::zero();
@@ -318,6 +319,23 @@ impl<T: Real> GridLookup<'_, T> {
         }
         true
     }
+
+    /// Eight points: in lanes when the grid allows it and they are all inside, otherwise one
+    /// by one (the error or the clamp of [`GridLookup::query`]).
+    #[inline(always)]
+    fn query_eight(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        if !(self.lanes_fit && self.query_lanes(x, z, out)) {
+            for l in 0..QUERY_LANES {
+                out[l] = self.query(x[l], z[l])?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
@@ -335,13 +353,7 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
         let (point_chunks, rest_points) = points.as_chunks::<QUERY_LANES>();
         let (out_chunks, rest_out) = out.as_chunks_mut::<QUERY_LANES>();
         for (chunk, etas) in point_chunks.iter().zip(out_chunks.iter_mut()) {
-            let x = chunk.map(|p| p.x);
-            let z = chunk.map(|p| p.z);
-            if !(lookup.lanes_fit && lookup.query_lanes(&x, &z, etas)) {
-                for (p, eta) in chunk.iter().zip(etas.iter_mut()) {
-                    *eta = lookup.query(p.x, p.z)?;
-                }
-            }
+            lookup.query_eight(&chunk.map(|p| p.x), &chunk.map(|p| p.z), etas)?;
         }
         for (p, eta) in rest_points.iter().zip(rest_out.iter_mut()) {
             *eta = lookup.query(p.x, p.z)?;
@@ -357,13 +369,7 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
         _time: T,
         out: &mut [T; QUERY_LANES],
     ) -> Result<(), WaterError> {
-        let lookup = self.lookup();
-        if !(lookup.lanes_fit && lookup.query_lanes(x, z, out)) {
-            for l in 0..QUERY_LANES {
-                out[l] = lookup.query(x[l], z[l])?;
-            }
-        }
-        Ok(())
+        self.lookup().query_eight(x, z, out)
     }
 
     /// The grid carries no velocity: still water under a moving surface.
