@@ -278,6 +278,14 @@ fn elevation_above_bounds<T: Real, W: WaterSurface<T> + ?Sized>(
     StepError::Water(WaterError::AboveElevationBounds { vertex: 0, elevation: f64::NAN, highest })
 }
 
+/// `max |k · (v − p)|` bounded over the hull's bounding box (`Σ |kᵢ| max |vᵢ − pᵢ|`): how far
+/// the still-water heights reach from their value at `p`.
+fn height_reach<T: Real>(hull: &Hull<'_, T>, p: &Point3<T>, k: &Vector3<T>) -> T {
+    let properties = hull.properties();
+    let (lo, hi) = (properties.bounds_min - p, properties.bounds_max - p);
+    lo.abs().sup(&hi.abs()).dot(&k.abs())
+}
+
 /// The error for the first non-finite water elevation, when `finite` says there is one:
 /// the heights computed from it are not finite either.
 fn first_non_finite_elevation<T: Real>(finite: bool, heights: &[T]) -> Result<(), StepError> {
@@ -629,13 +637,10 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             if !level.is_finite() {
                 return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
             }
-            let h0 = (self.com_ws.y - level) + k.dot(&self.offset);
+            let h0 = self.still_water_h0(&k, level);
             // Every |h| ≤ |h₀| + Σ |k_i| max|v_i − O_i| over the bounding box: when that
             // bound is finite, so is every height.
-            let origin = hull.properties().centroid;
-            let (lo, hi) = (hull.properties().bounds_min - origin, hull.properties().bounds_max - origin);
-            let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
-            if !(h0.abs() + reach).is_finite() {
+            if !(h0.abs() + height_reach(hull, &hull.properties().centroid, &k)).is_finite() {
                 return Err(StepError::NonFiniteResult);
             }
             return Ok(HeightSource::Linear { k, h0 });
@@ -703,17 +708,16 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         let floor = bounds.map(|(_, highest)| {
             // Every h is (G_y − η) + k · (v − G) ≥ (G_y − η_max) + k · (O − G) + k · (v − O),
             // each side rounded on numbers up to |G_y| + |η_max| + max |k · (v − G)|.
-            let properties = hull.properties();
-            let (lo, hi) = (properties.bounds_min - center_of_mass, properties.bounds_max - center_of_mass);
-            let reach = lo.abs().sup(&hi.abs()).dot(&k.abs());
-            let scale = com_ws.y.abs() + highest.abs() + reach;
-            HeightFloor {
-                k,
-                h0: (com_ws.y - highest) + k.dot(&self.offset),
-                slack: scale * T::default_epsilon() * T::lit(16.0),
-            }
+            let scale = com_ws.y.abs() + highest.abs() + height_reach(hull, &center_of_mass, &k);
+            HeightFloor { k, h0: self.still_water_h0(&k, highest), slack: scale * T::default_epsilon() * T::lit(16.0) }
         });
         Ok(HeightSource::PerVertex { heights, floor: floor.filter(|f| f.h0.is_finite() && f.slack.is_finite()) })
+    }
+
+    /// The heights' constant in still water at `level`, `h₀ = (G_y − level) + k · (O − G)`,
+    /// so that `h = h₀ + k · (v − O)` (`k = Rᵀ ŷ`).
+    fn still_water_h0(&self, k: &Vector3<T>, level: T) -> T {
+        (self.com_ws.y - level) + k.dot(&self.offset)
     }
 
     /// A body-frame wrench in the world: `(R F, R τ)`.
