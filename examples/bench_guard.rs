@@ -15,7 +15,7 @@
 use hull_core::water::{FlatWater, HeightField};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
 use hull_rapier::FloatingBodySet;
-use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere, wigley_fleet};
+use hull_validation::workload::{bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet};
 use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
 
@@ -112,7 +112,7 @@ fn main() {
         for _ in 0..=ITERATIONS {
             guarded_fleet(&mut floating, &mut world, black_box(&water));
         }
-        println!("{} triangles, {} calls", 100 * 1498, ITERATIONS + 1);
+        println!("{} triangles, {} calls", fleet_triangles(&floating), ITERATIONS + 1);
         return;
     }
     // The icosphere's subdivision level (20 · 4^s triangles): 5 for the guard; smaller ones

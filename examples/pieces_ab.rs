@@ -9,7 +9,7 @@
 
 use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{Fluid, Hull, HydrodynamicParams, Scratch};
-use hull_validation::workload::{bench_grid, every_force, heeled_pose, icosphere, wigley_fleet};
+use hull_validation::workload::{bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -89,6 +89,7 @@ fn main() {
         let terms = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
         let (mut wa, mut fa) = wigley_fleet(100, true, terms);
         let (mut wb, mut fb) = wigley_fleet(100, false, terms);
-        ab(name, 100 * 1498, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
+        let triangles = fleet_triangles(&fa);
+        ab(name, triangles, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
     }
 }

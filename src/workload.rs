@@ -67,6 +67,12 @@ pub fn every_force<T: Real>() -> (BodyMotion<T>, HydrodynamicParams<T>) {
     (motion, params)
 }
 
+/// The hull triangles of every body in `floating`: the elements a fleet's timings and
+/// instruction counts are per.
+pub fn fleet_triangles(floating: &FloatingBodySet) -> usize {
+    floating.iter().flat_map(|(_, body)| body.parts()).map(|part| part.mesh().triangles().len()).sum()
+}
+
 /// `boats` Wigley hulls of 1 498 triangles (8 × 1.3 × 0.5 m, 30 × 8 panels) at rest on a grid
 /// at y = 0, each with `terms` plus damping with a 2 s decay, and `keep_pieces` set.
 pub fn wigley_fleet(
