@@ -247,7 +247,10 @@ fn a_body_without_pieces_records_its_draft_from_the_vertices() {
     // The scene settled in still water, with the pieces and without: no wetted triangles
     // without, but the same draft (the deepest vertex is the pieces' deepest corner; the
     // pieces are the last update's, a step before the recorded pose, which at rest is the
-    // same pose to 0.1 mm after 15 s).
+    // same pose to 0.1 mm). The Wigley boat, its centre of mass at the deck's waterline, is
+    // unstable upright and capsizes to about 56° of heel between 10 and 20 s, when rounding
+    // has grown enough to start it: at 15 s the two runs are mid-roll at different angles;
+    // by 30 s both rest at the same heel.
     let last_stats = |keep_pieces: bool| {
         let (mut world, mut floating, _) = scene();
         let bodies: Vec<_> = floating.iter().map(|(h, _)| h).collect();
@@ -258,10 +261,10 @@ fn a_body_without_pieces_records_its_draft_from_the_vertices() {
         let mut recorder = Recorder::new(Cursor::new(Vec::new()), RecordOptions::default()).unwrap();
         recorder.set_name(bodies[0], "wigley");
         let dt = f64::from(world.integration_parameters.dt);
-        for k in 0..900 {
+        for k in 0..1800 {
             floating.update_world(&mut world, &water);
             world.step();
-            if k == 899 {
+            if k == 1799 {
                 recorder.record((k + 1) as f64 * dt, &world.bodies, &floating, &water).unwrap();
             }
         }

@@ -51,8 +51,10 @@ use crate::step::{PassVisitor, flush};
 /// The triangles are stored in the Z-order (Morton order) of their centroids, not the
 /// mesh's order, so that the eight of a block are neighbours: at any pose most blocks are
 /// then under water or out of it as a whole, whatever order the mesh came in (a ship's
-/// strips from keel to deck would otherwise put the waterline in every block). Each lane
-/// keeps its triangle's index in the mesh.
+/// strips from keel to deck would otherwise put the waterline in every block). The key's
+/// cells are flatter than wide (the vertical axis is split three more times), since an
+/// upright body's waterline is nearly level in its frame. Each lane keeps its triangle's
+/// index in the mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleBlock<T> {
     /// The box around the block's corners: centre (x, y, z) and half extents, m.
@@ -283,11 +285,21 @@ fn centroid<T: Real>(corners: &[Vector3<T>; 3]) -> Vector3<f64> {
     })
 }
 
-/// The Z-order key of a point in the box `[lo, hi]`: 21 bits per axis, interleaved.
+/// How many more levels of subdivision the vertical (y) axis gets than x and z in the sort
+/// key. A floating body is upright most of the time, so in its own frame the waterline is
+/// nearly level: cells flatter than they are wide put fewer blocks across it. For the
+/// benches' fleet of Wigley hulls at rest (`scripts/bench-guard fleet`) 0 gives 209
+/// instructions per triangle, 1: 197, 2: 189, 3: 180, 4 and more: 179; the heeled sphere's
+/// every-force step stays at 138 up to 3 and grows from 4 on (5: 145, 10: 185).
+const VERTICAL_REFINEMENT: u32 = 3;
+
+/// The Z-order key of a point in the box `[lo, hi]`, interleaved: 21 bits for y, 21 −
+/// [`VERTICAL_REFINEMENT`] for x and z (so the key's first levels split y alone).
 fn morton_key(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> u64 {
-    let scale = f64::from((1u32 << 21) - 1);
     let mut key = 0u64;
     for axis in 0..3 {
+        let bits = if axis == 1 { 21 } else { 21 - VERTICAL_REFINEMENT };
+        let scale = f64::from((1u32 << bits) - 1);
         let span = hi[axis] - lo[axis];
         let unit = if span > 0.0 { ((p[axis] - lo[axis]) / span).clamp(0.0, 1.0) } else { 0.0 };
         key |= spread_bits((unit * scale) as u64) << axis;
@@ -418,8 +430,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     let triangle_count = hull.triangles().len();
     // S_F (x, y, z), S_τ (x, y, z) about O and Σ |c| of the triangles submerged whole, by lane.
     let mut whole_sums = [[zero; LANES]; 7];
-    // The whole triangles of a block for the visitor, and the cut pieces (summed here too).
-    let mut whole_lanes = SubmergedLanes::new();
+    // The cut pieces, summed here and handed to the visitor.
     let mut cut_lanes = SubmergedLanes::new();
     let mut cut_entries = [LaneEntry::EMPTY; LANES];
     let mut waterline_length = zero;
@@ -444,7 +455,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             if hc + r < -margin {
                 whole_blocks.add(&block.integrals);
                 if V::SUMS_PIECES {
-                    hand_over_whole(block, lanes_here, &[true; LANES], offset, &mut whole_lanes, visitor);
+                    hand_over_whole(block, lanes_here, &[true; LANES], offset, visitor);
                 }
                 continue;
             }
@@ -486,7 +497,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
         let [h1, h2, h3] = &h;
         if V::SUMS_PIECES {
             let whole: [bool; LANES] = core::array::from_fn(|l| h1[l] < zero && h2[l] < zero && h3[l] < zero);
-            hand_over_whole(block, lanes_here, &whole, offset, &mut whole_lanes, visitor);
+            hand_over_whole(block, lanes_here, &whole, offset, visitor);
         }
         if V::VISITS_DRY {
             let dry: [bool; LANES] = core::array::from_fn(|l| h1[l] >= zero && h2[l] >= zero && h3[l] >= zero);
@@ -548,34 +559,25 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
 }
 
 /// Hands the block's lanes `whole[l]` (of the first `lanes`), triangles submerged whole, to
-/// the visitor as one batch, corners relative to the centre of mass.
+/// the visitor, if there are any.
 #[inline(always)]
 fn hand_over_whole<T: Real, V: PassVisitor<T>>(
     block: &TriangleBlock<T>,
     lanes: usize,
     whole: &[bool; LANES],
     offset: &Vector3<T>,
-    batch: &mut SubmergedLanes<T>,
     visitor: &mut V,
 ) {
-    let mut whole = *whole;
-    let mut entries = [LaneEntry::EMPTY; LANES];
-    let mut live = None;
-    let with_vertices = visitor.reads_whole_vertices();
-    for l in 0..LANES {
-        whole[l] &= l < lanes;
+    let mut mask = [T::zero(); LANES];
+    let mut any = false;
+    for l in 0..lanes {
         if whole[l] {
-            let vertices = match with_vertices {
-                true => [0, 1, 2].map(|c| block.vertices[c][l] as usize),
-                false => [0; 3],
-            };
-            entries[l] = LaneEntry { triangle: block.triangles[l] as usize, vertices, kind: LaneKind::Whole };
-            live = live.or(Some(l));
+            mask[l] = T::one();
+            any = true;
         }
     }
-    if let Some(live) = live {
-        batch.set_whole(&block.corners, &block.area_vectors, offset, &whole, live);
-        visitor.submerged_batch(batch, &entries, LANES);
+    if any {
+        visitor.whole_lanes(block, offset, &mask);
     }
 }
 

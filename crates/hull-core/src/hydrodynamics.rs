@@ -51,6 +51,7 @@
 use nalgebra::Vector3;
 
 use crate::Real;
+use crate::body_lanes::TriangleBlock;
 use crate::error::StepError;
 use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
 use crate::step::Wrench;
@@ -443,7 +444,9 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     water_velocity: WaterVelocity<'a, T>,
     /// Unit direction of the relative flow at G and its speed, for the Reynolds length.
     flow_direction: Vector3<T>,
-    flow_extent: (T, T),
+    /// The wetted corners' least and greatest projections on `flow_direction`, by lane (m),
+    /// reduced in [`HydrodynamicPass::finish`].
+    flow_extent: [[T; LANES]; 2],
     /// `1 / v_r` of pressure drag and suction (zero when the term is off).
     inverse_reference_speed: [T; 2],
     wind: Option<ApparentWind<T>>,
@@ -538,6 +541,55 @@ fn add_wrench_lane<T: Real>(sums: &mut [[T; LANES]; 6], l: usize, at: [T; 3], f:
     sums[5][l] += at[0] * f[1] - at[1] * f[0];
 }
 
+/// What the slamming and the cut triangles' sums read of a batch after its terms, by lane.
+struct BatchKinematics<T> {
+    /// Centroids relative to G, m.
+    g: [[T; LANES]; 3],
+    /// Velocities relative to the water, m/s.
+    v: [[T; LANES]; 3],
+    /// Areas, m² (zero in the lanes that do not count).
+    area: [T; LANES],
+    /// `|v|`, m/s.
+    speed: [T; LANES],
+    /// `cos θ = v̂·n` (zero where the speed or the area is).
+    cos: [T; LANES],
+    /// Swept-volume rates `A (v·n)`, m³/s.
+    flux: [T; LANES],
+}
+
+impl<T: Real> BatchKinematics<T> {
+    /// Built where a branch needs them (building them for every lane cost as much as the
+    /// rest of the loop).
+    #[inline(always)]
+    fn at(&self, l: usize) -> Vector3<T> {
+        Vector3::new(self.g[0][l], self.g[1][l], self.g[2][l])
+    }
+
+    #[inline(always)]
+    fn velocity(&self, l: usize) -> Vector3<T> {
+        Vector3::new(self.v[0][l], self.v[1][l], self.v[2][l])
+    }
+}
+
+/// The lanes' centroids `(a + b + c) / 3 + shift`, relative to G when the corners are
+/// relative to a point `shift` from G (`None`: the corners are relative to G; `+ 0` is not
+/// an operation the compiler may drop, since `−0 + 0 = +0`).
+#[inline(always)]
+fn centroids<T: Real>(corners: &[[T; LANES]; 9], shift: Option<&Vector3<T>>) -> [[T; LANES]; 3] {
+    let third = T::lit(1.0 / 3.0);
+    let mut g = [[T::zero(); LANES]; 3];
+    for (axis, out) in g.iter_mut().enumerate() {
+        let (a, b, c) = (&corners[axis], &corners[3 + axis], &corners[6 + axis]);
+        for l in 0..LANES {
+            out[l] = (a[l] + b[l] + c[l]) * third;
+        }
+        if let Some(shift) = shift {
+            out.iter_mut().for_each(|x| *x += shift[axis]);
+        }
+    }
+    g
+}
+
 fn reduce_lanes<T: Real>(lanes: &[[T; LANES]; 6]) -> Wrench<T> {
     let sum = sum_lanes::<T>;
     Wrench {
@@ -579,7 +631,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             points,
             water_velocity,
             flow_direction,
-            flow_extent: (T::max_value().unwrap_or(zero), T::min_value().unwrap_or(zero)),
+            flow_extent: [[T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]],
             inverse_reference_speed: [inverse_speed(&params.pressure_drag), inverse_speed(&params.suction)],
             wind,
             viscous_sum: Wrench::zero(),
@@ -597,12 +649,11 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     /// them (`lanes`: their corners and area vectors; `entries`: what each lane is, the
     /// first `count` valid; the other lanes are zero and add nothing).
     ///
-    /// The per-piece terms are written lane by lane so that the compiler vectorises them:
-    /// centroid, unit normal, relative velocity, viscous, pressure drag and suction. The
-    /// water's velocity at a piece's centroid is the barycentric interpolation of the hull
-    /// triangle's corners (for a triangle submerged whole, their mean). Then, per entry, the
-    /// slamming history: a triangle submerged whole is its own single piece; the pieces of a
-    /// cut triangle are summed until its last one ([`Self::end_cut_triangle`]).
+    /// The per-piece terms are [`Self::batch_terms`]'s. The water's velocity at a piece's
+    /// centroid is the barycentric interpolation of the hull triangle's corners (for a
+    /// triangle submerged whole, their mean). Then, per entry, the slamming history: a
+    /// triangle submerged whole is its own single piece; the pieces of a cut triangle are
+    /// summed until its last one ([`Self::end_cut_triangle`]).
     ///
     /// Not inlined: inside the block pass the compiler vectorises less of it (the every-force
     /// step without pieces took 161 instead of 145 instructions per triangle, by
@@ -610,18 +661,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     #[inline(never)]
     pub(crate) fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
         let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
-        let zero = T::zero();
-        let one = T::one();
-        let third = T::lit(1.0 / 3.0);
-        let half = T::lit(0.5);
-        let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
-        let [px, py, pz, norm] = area_vectors;
-        let mut g = [[zero; LANES]; 3];
-        for l in 0..LANES {
-            g[0][l] = (ax[l] + bx[l] + cx[l]) * third;
-            g[1][l] = (ay[l] + by[l] + cy[l]) * third;
-            g[2][l] = (az[l] + bz[l] + cz[l]) * third;
-        }
+        let (zero, one) = (T::zero(), T::one());
+        let g = centroids(corners, None);
         let mut water = [[zero; LANES]; 3];
         match self.water_velocity {
             WaterVelocity::Uniform(u) => {
@@ -640,6 +681,111 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 }
             }
         }
+        let mut mask = [zero; LANES];
+        mask[..count].fill(one);
+        let k = self.batch_terms::<false>(corners, area_vectors, None, &mask, g, &water);
+        // A triangle submerged whole is its own single piece (and has no dry part for the
+        // wind): its history is swapped here, and it slams only where its flux grew, at a
+        // speed into the water; the few that do are found in lanes (NaN, no history, compares
+        // false) and go through the scalar formula.
+        let slamming = self.params.slamming.is_some();
+        let mut pieces = false;
+        let mut previous = [T::lit(f64::NAN); LANES];
+        for (l, entry) in entries.iter().enumerate().take(count) {
+            match entry.kind {
+                LaneKind::Whole if slamming => {
+                    previous[l] = core::mem::replace(&mut self.previous_flux[entry.triangle], k.flux[l]);
+                }
+                LaneKind::Piece | LaneKind::LastPiece => pieces = true,
+                _ => {}
+            }
+        }
+        if slamming {
+            self.slam_lanes(&k, &previous);
+        }
+        if !pieces || (!slamming && self.wind.is_none()) {
+            return;
+        }
+        // The pieces of cut triangles: summed until the triangle's last one.
+        for (l, entry) in entries.iter().enumerate().take(count) {
+            if matches!(entry.kind, LaneKind::Piece | LaneKind::LastPiece) {
+                let sums = &mut self.triangle;
+                sums.flux += k.flux[l];
+                sums.area += k.area[l];
+                sums.moment += k.at(l) * k.area[l];
+                sums.velocity += k.velocity(l) * k.area[l];
+                if entry.kind == LaneKind::LastPiece {
+                    self.end_cut_triangle(entry.triangle, entry.vertices);
+                }
+            }
+        }
+    }
+
+    /// The triangles of a body-frame block submerged whole (`whole[l]` one, zero in the
+    /// other lanes), read from the block itself (`offset = O − G`, from the centre of mass
+    /// to the blocks' origin): [`Self::submerged_batch`]'s terms without first copying the
+    /// corners into a batch and writing an entry per lane. Each is its own single piece, the
+    /// water's velocity at its centroid the mean of its corners'; its slamming history is
+    /// swapped here.
+    ///
+    /// Not inlined, as [`Self::submerged_batch`]. A call per block with a triangle under
+    /// water whole.
+    #[inline(never)]
+    pub(crate) fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]) {
+        let zero = T::zero();
+        let g = centroids(&block.corners, Some(offset));
+        let mut water = [[zero; LANES]; 3];
+        match self.water_velocity {
+            WaterVelocity::Uniform(u) => {
+                for (lanes, component) in water.iter_mut().zip(u.iter()) {
+                    *lanes = [*component; LANES];
+                }
+            }
+            WaterVelocity::PerVertex(velocities) => {
+                for l in (0..LANES).filter(|&l| whole[l] != zero) {
+                    let [ua, ub, uc] = [0, 1, 2].map(|c| velocities[block.vertices[c][l] as usize]);
+                    let u = (ua + ub + uc) / T::lit(3.0);
+                    (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
+                }
+            }
+        }
+        let k = self.batch_terms::<true>(&block.corners, &block.area_vectors, Some(offset), whole, g, &water);
+        if self.params.slamming.is_some() {
+            let mut previous = [T::lit(f64::NAN); LANES];
+            for l in (0..LANES).filter(|&l| whole[l] != zero) {
+                let t = block.triangles[l] as usize;
+                previous[l] = core::mem::replace(&mut self.previous_flux[t], k.flux[l]);
+            }
+            self.slam_lanes(&k, &previous);
+        }
+    }
+
+    /// The per-lane terms of a batch, added to the lane sums: unit normal, relative velocity,
+    /// viscous resistance and the wetted extent along the flow, pressure drag and suction;
+    /// returns what the slamming reads. Written lane by lane so that the compiler vectorises
+    /// it.
+    ///
+    /// `corners` and `area_vectors` are the lanes' geometry relative to a point `shift` from
+    /// G (`None`: relative to G), `g` their centroids relative to G, `water` the water's
+    /// velocity there; `mask[l]` is one for a lane that counts and zero for one that does
+    /// not: its corners are left out of the extent, and with `MASK_AREA` its area is taken
+    /// as zero, so that it adds nothing (a batch of pieces has zero area vectors in those
+    /// lanes already).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn batch_terms<const MASK_AREA: bool>(
+        &mut self,
+        corners: &[[T; LANES]; 9],
+        area_vectors: &[[T; LANES]; 4],
+        shift: Option<&Vector3<T>>,
+        mask: &[T; LANES],
+        g: [[T; LANES]; 3],
+        water: &[[T; LANES]; 3],
+    ) -> BatchKinematics<T> {
+        let zero = T::zero();
+        let one = T::one();
+        let half = T::lit(0.5);
+        let [px, py, pz, norm] = area_vectors;
         let (vg, w) = (self.motion.linear_velocity, self.motion.angular_velocity);
         // Kinematics per lane: unit normal n, area A, relative velocity v, speed |v| and
         // normal speed v·n.
@@ -653,7 +799,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         let mut g_cross_n = [[zero; LANES]; 3];
         for l in 0..LANES {
             let (gx, gy, gz) = (g[0][l], g[1][l], g[2][l]);
-            let inverse = if norm[l] > zero { one / norm[l] } else { zero };
+            let norm_l = if MASK_AREA { norm[l] * mask[l] } else { norm[l] };
+            let inverse = if norm_l > zero { one / norm_l } else { zero };
             let (nx, ny, nz) = (px[l] * inverse, py[l] * inverse, pz[l] * inverse);
             let vx = vg.x + (w.y * gz - w.z * gy) - water[0][l];
             let vy = vg.y + (w.z * gx - w.x * gz) - water[1][l];
@@ -661,14 +808,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             let s2 = vx * vx + vy * vy + vz * vz;
             (n[0][l], n[1][l], n[2][l]) = (nx, ny, nz);
             (v[0][l], v[1][l], v[2][l]) = (vx, vy, vz);
-            area[l] = norm[l] * half;
+            area[l] = norm_l * half;
             speed_sq[l] = s2;
             speed[l] = s2.sqrt();
             v_normal[l] = vx * nx + vy * ny + vz * nz;
             g_cross_n[0][l] = gy * nz - gz * ny;
             g_cross_n[1][l] = gz * nx - gx * nz;
             g_cross_n[2][l] = gx * ny - gy * nx;
-            cos[l] = if (speed[l] > zero) & (norm[l] > zero) { v_normal[l] / speed[l] } else { zero };
+            cos[l] = if (speed[l] > zero) & (norm_l > zero) { v_normal[l] / speed[l] } else { zero };
         }
         // The loops below read only the locals above; the sums are borrowed from `self` field
         // by field (a copy out and back cost a 192-byte copy each way per batch).
@@ -680,12 +827,11 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let ty = v[1][l] - n[1][l] * v_normal[l];
                 let tz = v[2][l] - n[2][l] * v_normal[l];
                 let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
-                let k = if (t_norm > zero) & (norm[l] > zero) { area[l] * speed_sq[l] / t_norm } else { zero };
+                let k = if (t_norm > zero) & (area[l] > zero) { area[l] * speed_sq[l] / t_norm } else { zero };
                 let (fx, fy, fz) = (tx * k, ty * k, tz * k);
                 add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
-            // The wetted surface's extent along the flow, over the pieces' corners; lanes past
-            // `count` keep the empty range (and empty lanes repeat a live lane's corners).
+            // The wetted surface's extent along the flow, over the live lanes' corners.
             let d = self.flow_direction;
             let (mut lo, mut hi) = ([T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]);
             for l in 0..LANES {
@@ -694,18 +840,21 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                         + corners[3 * corner + 1][l] * d.y
                         + corners[3 * corner + 2][l] * d.z;
                     // Plain comparisons: the projections are finite, so NaN rules need no code.
-                    let live = l < count;
+                    let live = mask[l] > zero;
                     lo[l] = if live & (s < lo[l]) { s } else { lo[l] };
                     hi[l] = if live & (s > hi[l]) { s } else { hi[l] };
                 }
             }
+            // The shift moves every projection by the same `shift · d`: added to the lanes'
+            // extremes, not to each corner's.
+            if let Some(shift) = shift {
+                let along = shift.dot(&d);
+                lo.iter_mut().chain(hi.iter_mut()).for_each(|x| *x += along);
+            }
+            let [least, greatest] = &mut self.flow_extent;
             for l in 0..LANES {
-                if lo[l] < self.flow_extent.0 {
-                    self.flow_extent.0 = lo[l];
-                }
-                if hi[l] > self.flow_extent.1 {
-                    self.flow_extent.1 = hi[l];
-                }
+                least[l] = if lo[l] < least[l] { lo[l] } else { least[l] };
+                greatest[l] = if hi[l] > greatest[l] { hi[l] } else { greatest[l] };
             }
         }
         for (term, (face, inverse_reference_speed)) in [
@@ -745,65 +894,29 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 sums[5][l] += g_cross_n[2][l] * signed;
             }
         }
-        // Built where a branch needs them (building them for every lane cost as much as the
-        // rest of the loop).
-        let at = |l: usize| Vector3::new(g[0][l], g[1][l], g[2][l]);
-        let velocity = |l: usize| Vector3::new(v[0][l], v[1][l], v[2][l]);
         let mut flux = [zero; LANES];
         for l in 0..LANES {
             flux[l] = area[l] * v_normal[l];
         }
-        // A triangle submerged whole is its own single piece (and has no dry part for the
-        // wind): its history is swapped here, and it slams only where its flux grew, at a
-        // speed into the water; the few that do are found in lanes (NaN, no history, compares
-        // false) and go through the scalar formula.
-        let slamming = params.slamming.is_some();
-        let mut pieces = false;
-        let mut previous = [T::lit(f64::NAN); LANES];
-        for (l, entry) in entries.iter().enumerate().take(count) {
-            match entry.kind {
-                LaneKind::Whole if slamming => {
-                    previous[l] = core::mem::replace(&mut self.previous_flux[entry.triangle], flux[l]);
-                }
-                LaneKind::Piece | LaneKind::LastPiece => pieces = true,
-                _ => {}
-            }
-        }
-        if slamming {
-            let mut hits = 0u32;
-            for l in 0..LANES {
-                let hit = (flux[l] > previous[l]) & (area[l] > zero) & (speed[l] > zero) & (cos[l] > zero);
-                hits |= (hit as u32) << l;
-            }
-            while hits != 0 {
-                let l = hits.trailing_zeros() as usize;
-                hits &= hits - 1;
-                self.slam(flux[l], previous[l], area[l], area[l], speed[l], cos[l], &velocity(l), &at(l));
-            }
-        }
-        if !pieces || (!slamming && self.wind.is_none()) {
-            return;
-        }
-        // The pieces of cut triangles: summed until the triangle's last one.
-        for (l, entry) in entries.iter().enumerate().take(count) {
-            if matches!(entry.kind, LaneKind::Piece | LaneKind::LastPiece) {
-                let sums = &mut self.triangle;
-                sums.flux += flux[l];
-                sums.area += area[l];
-                sums.moment += at(l) * area[l];
-                sums.velocity += velocity(l) * area[l];
-                if entry.kind == LaneKind::LastPiece {
-                    self.end_cut_triangle(entry.triangle, entry.vertices);
-                }
-            }
-        }
+        BatchKinematics { g, v, area, speed, cos, flux }
     }
 
-    /// Whether a triangle submerged whole needs its vertices: for the water's velocity at
-    /// its centroid, interpolated from theirs.
+    /// The slamming of the lanes that are whole triangles, given their previous fluxes
+    /// (NaN for the others, and where there is no history): found in lanes, since few slam,
+    /// then each through [`Self::slam`].
     #[inline(always)]
-    pub(crate) fn reads_whole_vertices(&self) -> bool {
-        matches!(self.water_velocity, WaterVelocity::PerVertex(_))
+    fn slam_lanes(&mut self, k: &BatchKinematics<T>, previous: &[T; LANES]) {
+        let zero = T::zero();
+        let mut hits = 0u32;
+        for (l, &previous) in previous.iter().enumerate() {
+            let hit = (k.flux[l] > previous) & (k.area[l] > zero) & (k.speed[l] > zero) & (k.cos[l] > zero);
+            hits |= (hit as u32) << l;
+        }
+        while hits != 0 {
+            let l = hits.trailing_zeros() as usize;
+            hits &= hits - 1;
+            self.slam(k.flux[l], previous[l], k.area[l], k.area[l], k.speed[l], k.cos[l], &k.velocity(l), &k.at(l));
+        }
     }
 
     /// The slamming force on a hull triangle whose wetted part (area `wet_area`, centroid
@@ -949,11 +1062,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
         let mut viscous = Wrench::zero();
         if let Some(v) = &self.params.viscous {
-            let length = if self.flow_extent.1 >= self.flow_extent.0 {
-                self.flow_extent.1 - self.flow_extent.0
-            } else {
-                T::zero()
-            };
+            let [least, greatest] = &self.flow_extent;
+            let lo = least.iter().fold(least[0], |a, &b| if b < a { b } else { a });
+            let hi = greatest.iter().fold(greatest[0], |a, &b| if b > a { b } else { a });
+            let length = if hi >= lo { hi - lo } else { T::zero() };
             let cf = friction_coefficient(relative_speed * length / v.kinematic_viscosity, v.min_reynolds)
                 * (T::one() + v.form_factor);
             let scale = -(T::lit(0.5) * density * cf);

@@ -286,43 +286,6 @@ impl<T: Real> SubmergedLanes<T> {
         self.len = 0;
     }
 
-    /// Sets the batch to the triangles of a body-frame block that are submerged whole
-    /// (`whole[l]`), corners moved by `offset` (from the block's origin to the centre of
-    /// mass), for the hydrodynamic terms. The other lanes get zero area vectors (so every
-    /// term of theirs is zero) and the corners of lane `live`, one of the whole ones (so
-    /// that they leave the extent of the wetted corners unchanged). The pressure
-    /// accumulators are not touched: the block's pressure is summed apart.
-    #[inline(always)]
-    pub(crate) fn set_whole(
-        &mut self,
-        corners: &[[T; LANES]; 9],
-        area_vectors: &[[T; LANES]; 4],
-        offset: &Vector3<T>,
-        whole: &[bool; LANES],
-        live: usize,
-    ) {
-        let (zero, one) = (T::zero(), T::one());
-        let shift = [offset.x, offset.y, offset.z];
-        for (k, (out, corner)) in self.corners.iter_mut().zip(corners).enumerate() {
-            let o = shift[k % 3];
-            for l in 0..LANES {
-                out[l] = corner[l] + o;
-            }
-        }
-        // Most blocks are submerged whole or not at all: the lanes to fill are few.
-        for l in (0..LANES).filter(|&l| !whole[l]) {
-            for out in &mut self.corners {
-                out[l] = out[live];
-            }
-        }
-        let mask = whole.map(|w| if w { one } else { zero });
-        for (out, area) in self.area_vectors.iter_mut().zip(area_vectors) {
-            for l in 0..LANES {
-                out[l] = area[l] * mask[l];
-            }
-        }
-    }
-
     /// The batch's corner coordinates `[a_x, a_y, a_z, b_x, …, c_z]` by lane (zero past the
     /// last triangle once summed).
     #[inline(always)]

@@ -20,7 +20,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::Real;
-use crate::body_lanes::{self, HeightFloor, HeightSource};
+use crate::body_lanes::{self, HeightFloor, HeightSource, TriangleBlock};
 use crate::clip::{SubmergedTriangle, TriangleCut, WaterlineSegment, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError, WaterError};
 use crate::hull::Hull;
@@ -321,11 +321,9 @@ pub(crate) trait PassVisitor<T: Real> {
         offset: &Vector3<T>,
         dry: &[T; LANES],
     );
-    /// Whether the entries of triangles submerged whole need their vertex indices (the
-    /// water's velocity per vertex); without, the block pass leaves them zero.
-    fn reads_whole_vertices(&self) -> bool {
-        true
-    }
+    /// The triangles of a body-frame block submerged whole, `whole[l] = 1` (see
+    /// [`HydrodynamicPass::whole_lanes`]).
+    fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]);
 }
 
 impl<T: Real> PassVisitor<T> for () {
@@ -345,6 +343,8 @@ impl<T: Real> PassVisitor<T> for () {
         _: &[T; LANES],
     ) {
     }
+    #[inline(always)]
+    fn whole_lanes(&mut self, _: &TriangleBlock<T>, _: &Vector3<T>, _: &[T; LANES]) {}
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
@@ -371,8 +371,8 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         HydrodynamicPass::dry_lanes(self, triangles, area_vectors, corners, offset, dry);
     }
     #[inline(always)]
-    fn reads_whole_vertices(&self) -> bool {
-        HydrodynamicPass::reads_whole_vertices(self)
+    fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]) {
+        HydrodynamicPass::whole_lanes(self, block, offset, whole);
     }
 }
 
@@ -591,7 +591,7 @@ pub fn compute_hydrostatics_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>
 
 /// The body frame of the steps without pieces: the rotation, the blocks and their origin.
 struct BodyFrame<'a, T: Real> {
-    blocks: &'a [body_lanes::TriangleBlock<T>],
+    blocks: &'a [TriangleBlock<T>],
     rotation: nalgebra::Matrix3<T>,
     com_ws: Point3<T>,
     /// `O − G`, body frame: from the centre of mass to the blocks' origin (the centroid).
