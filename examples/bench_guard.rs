@@ -8,7 +8,7 @@
 //! `all_no_pieces`, `compute_forces_without_pieces` with every term on) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call; with `fleet`, `FloatingBodySet::update_world` on the 100 Wigley
-//! boats of `benches/bodies.rs` (1 498 triangles each, every force on, no pieces kept).
+//! boats of `benches/bodies.rs` (998 triangles each, every force on, no pieces kept).
 //! `scripts/bench-guard` counts only the instructions inside the `guarded_*` functions
 //! (`--toggle-collect`) and divides by the calls × triangles this prints.
 

@@ -73,7 +73,8 @@ pub fn fleet_triangles(floating: &FloatingBodySet) -> usize {
     floating.iter().flat_map(|(_, body)| body.parts()).map(|part| part.mesh().triangles().len()).sum()
 }
 
-/// `boats` Wigley hulls of 1 498 triangles (8 × 1.3 × 0.5 m, 30 × 8 panels) at rest on a grid
+/// `boats` Wigley hulls of 998 triangles (8 × 1.3 × 0.5 m, 20 × 8 panels: the targets'
+/// "1k triangles"; until the seventh session 30 × 8, 1 498) at rest on a grid
 /// at y = 0, each with `terms` plus damping with a 2 s decay, and `keep_pieces` set.
 pub fn wigley_fleet(
     boats: usize,
@@ -82,7 +83,7 @@ pub fn wigley_fleet(
 ) -> (PhysicsWorld, FloatingBodySet) {
     let mut world = PhysicsWorld::default();
     let mut floating = FloatingBodySet::new();
-    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 30, 8).expect("a Wigley hull is valid");
+    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 20, 8).expect("a Wigley hull is valid");
     let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
     let side = (boats as f32).sqrt().ceil() as usize;
     for k in 0..boats {

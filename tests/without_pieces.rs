@@ -241,11 +241,11 @@ fn bad_input_is_a_typed_error() {
             mass: 100.0,
         };
         let params = HydrodynamicParams::default();
-        let (mut points_rel, mut velocities) = (vec![Vector3::zeros(); n], vec![Vector3::zeros(); n]);
+        let mut velocities = vec![Vector3::zeros(); n];
         let mut history = vec![f64::NAN; hull.triangles().len()];
         let mut buffers = StepBuffers {
             points_ws: &mut [],
-            points_rel: &mut points_rel,
+            points_rel: &mut [],
             heights: &mut heights,
             water_velocities: &mut velocities,
             submerged: &mut [],
@@ -270,7 +270,8 @@ fn bad_input_is_a_typed_error() {
 
 /// Every hydrodynamic term on (damping, viscous, pressure drag, suction, slamming, air with
 /// a wind), moving and turning, several steps so that slamming has a history: both steps
-/// give every kind of force to rounding, and leave the same slamming history.
+/// give every kind of force to rounding, and leave the same slamming history (the step
+/// without pieces given no `points_rel`).
 fn compare_every_force<W: WaterSurface<f64>>(label: &str, water: &W) {
     use hull_core::hydrodynamics::{AirResistance, Damping};
     use hull_core::{BodyMotion, HydrodynamicParams};
@@ -300,7 +301,22 @@ fn compare_every_force<W: WaterSurface<f64>>(label: &str, water: &W) {
             };
             let t = step as f64 * 0.05;
             let a = full.compute_forces(&view, &pose, &motion, water, t, 0.05, &fluid, &params).unwrap();
-            let b = fast.compute_forces_without_pieces(&view, &pose, &motion, water, t, 0.05, &fluid, &params).unwrap();
+            // Through the caller's buffers without the relative points, which the step without
+            // pieces neither reads nor writes.
+            let mut buffers = fast.buffers();
+            buffers.points_rel = &mut [];
+            let b = hull_core::compute_forces_without_pieces(
+                &view,
+                &pose,
+                &motion,
+                water,
+                t,
+                0.05,
+                &fluid,
+                &params,
+                &mut buffers,
+            )
+            .unwrap();
             crossing += usize::from(a.waterline_count > 0);
             assert_eq!((b.submerged_count, b.waterline_count), (0, 0));
             for ((kind, wa), (_, wb)) in a.breakdown.kinds().iter().zip(b.breakdown.kinds()) {

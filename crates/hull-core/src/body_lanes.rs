@@ -433,6 +433,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     // The cut pieces, summed here and handed to the visitor.
     let mut cut_lanes = SubmergedLanes::new();
     let mut cut_entries = [LaneEntry::EMPTY; LANES];
+    let mut cut_corners = [[Vector3::zeros(); 3]; LANES];
     let mut waterline_length = zero;
     // The blocks under water as a whole, in still water: their integrals (applied once at
     // the end), no pass over their lanes.
@@ -513,14 +514,19 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                 Vector3::new(c[3 * i][l], c[3 * i + 1][l], c[3 * i + 2][l]) + offset
             };
             let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
+            let corners = [corner(0), corner(1), corner(2)];
             let mut push = |piece: &SubmergedTriangle<T>, kind: LaneKind| {
-                cut_entries[cut_lanes.len % LANES] = LaneEntry { triangle: t, vertices, kind };
+                let slot = cut_lanes.len % LANES;
+                cut_entries[slot] = LaneEntry { triangle: t, vertices, kind };
+                if V::SUMS_PIECES {
+                    cut_corners[slot] = corners;
+                }
                 cut_lanes.push(&piece.points, piece.depths);
                 if cut_lanes.len == LANES {
-                    flush(&mut cut_lanes, &cut_entries, visitor);
+                    flush(&mut cut_lanes, &cut_entries, Some(&cut_corners), visitor);
                 }
             };
-            match cut_triangle([corner(0), corner(1), corner(2)], [h[0][l], h[1][l], h[2][l]], t as u32) {
+            match cut_triangle(corners, [h[0][l], h[1][l], h[2][l]], t as u32) {
                 TriangleCut::Dry => {}
                 // Two corners under water and the third exactly on the surface.
                 TriangleCut::Submerged(piece) => push(&piece, LaneKind::LastPiece),
@@ -537,7 +543,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
         }
     }
     if cut_lanes.len > 0 {
-        flush(&mut cut_lanes, &cut_entries, visitor);
+        flush(&mut cut_lanes, &cut_entries, Some(&cut_corners), visitor);
     }
     let (cut, cut_area) = cut_lanes.totals();
     let sum = sum_lanes::<T>;

@@ -53,7 +53,7 @@ use nalgebra::Vector3;
 use crate::Real;
 use crate::body_lanes::TriangleBlock;
 use crate::error::StepError;
-use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
+use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes, TriangleCorners, sum_lanes};
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -438,7 +438,8 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     params: &'a HydrodynamicParams<T>,
     hull_area: T,
     previous_flux: &'a mut [T],
-    /// The hull's vertices relative to G (the pass's corners).
+    /// The hull's vertices relative to G (the pass's corners); empty in the step without
+    /// pieces, whose batches carry their cut triangles' corners.
     points: &'a [Vector3<T>],
     /// Per vertex only when a term uses it (the solver builds it so).
     water_velocity: WaterVelocity<'a, T>,
@@ -472,11 +473,12 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
 type Box3Lanes<T> = [[[T; LANES]; 6]; 3];
 
 /// The water's velocity at `point` (relative to G) on the hull triangle with vertex indices
-/// `vertices`: the barycentric interpolation of the corners' velocities (their mean for a
-/// triangle submerged whole, whose centroid is the point, and for a degenerate triangle).
+/// `vertices` and corners `[a, b, c]` (relative to G): the barycentric interpolation of the
+/// corners' velocities (their mean for a triangle submerged whole, whose centroid is the
+/// point, and for a degenerate triangle).
 #[inline(always)]
 fn interpolate<T: Real>(
-    points: &[Vector3<T>],
+    [a, b, c]: [Vector3<T>; 3],
     velocities: &[Vector3<T>],
     vertices: [usize; 3],
     kind: LaneKind,
@@ -487,7 +489,6 @@ fn interpolate<T: Real>(
     if kind == LaneKind::Whole {
         return mean;
     }
-    let [a, b, c] = vertices.map(|i| points[i]);
     let (e1, e2, q) = (b - a, c - a, point - a);
     let (g11, g12, g22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
     // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean.
@@ -541,10 +542,9 @@ fn add_wrench_lane<T: Real>(sums: &mut [[T; LANES]; 6], l: usize, at: [T; 3], f:
     sums[5][l] += at[0] * f[1] - at[1] * f[0];
 }
 
-/// What the slamming and the cut triangles' sums read of a batch after its terms, by lane.
+/// What the slamming and the cut triangles' sums read of a batch after its terms, by lane
+/// (with the centroids, which the caller keeps).
 struct BatchKinematics<T> {
-    /// Centroids relative to G, m.
-    g: [[T; LANES]; 3],
     /// Velocities relative to the water, m/s.
     v: [[T; LANES]; 3],
     /// Areas, m² (zero in the lanes that do not count).
@@ -560,11 +560,6 @@ struct BatchKinematics<T> {
 impl<T: Real> BatchKinematics<T> {
     /// Built where a branch needs them (building them for every lane cost as much as the
     /// rest of the loop).
-    #[inline(always)]
-    fn at(&self, l: usize) -> Vector3<T> {
-        Vector3::new(self.g[0][l], self.g[1][l], self.g[2][l])
-    }
-
     #[inline(always)]
     fn velocity(&self, l: usize) -> Vector3<T> {
         Vector3::new(self.v[0][l], self.v[1][l], self.v[2][l])
@@ -659,7 +654,13 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     /// step without pieces took 161 instead of 145 instructions per triangle, by
     /// `scripts/bench-guard`; with pieces 225 instead of 205). A call per eight pieces.
     #[inline(never)]
-    pub(crate) fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
+    pub(crate) fn submerged_batch(
+        &mut self,
+        lanes: &SubmergedLanes<T>,
+        entries: &[LaneEntry; LANES],
+        count: usize,
+        triangle_corners: Option<&TriangleCorners<T>>,
+    ) {
         let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
         let (zero, one) = (T::zero(), T::one());
         let g = centroids(corners, None);
@@ -676,14 +677,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                         continue;
                     }
                     let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
-                    let u = interpolate(self.points, velocities, entry.vertices, entry.kind, &at);
+                    let corners = self.corners_of(triangle_corners, l, entry);
+                    let u = interpolate(corners, velocities, entry.vertices, entry.kind, &at);
                     (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
                 }
             }
         }
-        let mut mask = [zero; LANES];
-        mask[..count].fill(one);
-        let k = self.batch_terms::<false>(corners, area_vectors, None, &mask, g, &water);
+        let mask: [T; LANES] = core::array::from_fn(|l| if l < count { one } else { zero });
+        let k = self.batch_terms::<false>(corners, area_vectors, None, &mask, &g, &water);
         // A triangle submerged whole is its own single piece (and has no dry part for the
         // wind): its history is swapped here, and it slams only where its flux grew, at a
         // speed into the water; the few that do are found in lanes (NaN, no history, compares
@@ -701,7 +702,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
         }
         if slamming {
-            self.slam_lanes(&k, &previous);
+            self.slam_lanes(&k, &g, &previous);
         }
         if !pieces || (!slamming && self.wind.is_none()) {
             return;
@@ -712,12 +713,23 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let sums = &mut self.triangle;
                 sums.flux += k.flux[l];
                 sums.area += k.area[l];
-                sums.moment += k.at(l) * k.area[l];
+                sums.moment += Vector3::new(g[0][l], g[1][l], g[2][l]) * k.area[l];
                 sums.velocity += k.velocity(l) * k.area[l];
                 if entry.kind == LaneKind::LastPiece {
-                    self.end_cut_triangle(entry.triangle, entry.vertices);
+                    let corners = self.corners_of(triangle_corners, l, entry);
+                    self.end_cut_triangle(entry.triangle, corners);
                 }
             }
+        }
+    }
+
+    /// The corners (relative to G) of lane `l`'s hull triangle: carried with the batch, or
+    /// looked up from its vertex indices.
+    #[inline(always)]
+    fn corners_of(&self, carried: Option<&TriangleCorners<T>>, l: usize, entry: &LaneEntry) -> [Vector3<T>; 3] {
+        match carried {
+            Some(corners) => corners[l],
+            None => entry.vertices.map(|i| self.points[i]),
         }
     }
 
@@ -749,14 +761,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 }
             }
         }
-        let k = self.batch_terms::<true>(&block.corners, &block.area_vectors, Some(offset), whole, g, &water);
+        let k = self.batch_terms::<true>(&block.corners, &block.area_vectors, Some(offset), whole, &g, &water);
         if self.params.slamming.is_some() {
             let mut previous = [T::lit(f64::NAN); LANES];
             for l in (0..LANES).filter(|&l| whole[l] != zero) {
                 let t = block.triangles[l] as usize;
                 previous[l] = core::mem::replace(&mut self.previous_flux[t], k.flux[l]);
             }
-            self.slam_lanes(&k, &previous);
+            self.slam_lanes(&k, &g, &previous);
         }
     }
 
@@ -779,7 +791,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         area_vectors: &[[T; LANES]; 4],
         shift: Option<&Vector3<T>>,
         mask: &[T; LANES],
-        g: [[T; LANES]; 3],
+        g: &[[T; LANES]; 3],
         water: &[[T; LANES]; 3],
     ) -> BatchKinematics<T> {
         let zero = T::zero();
@@ -898,14 +910,14 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         for l in 0..LANES {
             flux[l] = area[l] * v_normal[l];
         }
-        BatchKinematics { g, v, area, speed, cos, flux }
+        BatchKinematics { v, area, speed, cos, flux }
     }
 
-    /// The slamming of the lanes that are whole triangles, given their previous fluxes
-    /// (NaN for the others, and where there is no history): found in lanes, since few slam,
-    /// then each through [`Self::slam`].
+    /// The slamming of the lanes that are whole triangles (centroids `g` relative to G),
+    /// given their previous fluxes (NaN for the others, and where there is no history):
+    /// found in lanes, since few slam, then each through [`Self::slam`].
     #[inline(always)]
-    fn slam_lanes(&mut self, k: &BatchKinematics<T>, previous: &[T; LANES]) {
+    fn slam_lanes(&mut self, k: &BatchKinematics<T>, g: &[[T; LANES]; 3], previous: &[T; LANES]) {
         let zero = T::zero();
         let mut hits = 0u32;
         for (l, &previous) in previous.iter().enumerate() {
@@ -915,7 +927,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         while hits != 0 {
             let l = hits.trailing_zeros() as usize;
             hits &= hits - 1;
-            self.slam(k.flux[l], previous[l], k.area[l], k.area[l], k.speed[l], k.cos[l], &k.velocity(l), &k.at(l));
+            let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
+            self.slam(k.flux[l], previous[l], k.area[l], k.area[l], k.speed[l], k.cos[l], &k.velocity(l), &at);
         }
     }
 
@@ -951,12 +964,11 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// The end of a cut hull triangle `t` (vertex indices `vertices`), after its last piece:
+    /// The end of a cut hull triangle `t` (corners relative to G), after its last piece:
     /// its slamming from the pieces' sums, and the air on its dry part.
     #[inline(always)]
-    fn end_cut_triangle(&mut self, t: usize, vertices: [usize; 3]) {
+    fn end_cut_triangle(&mut self, t: usize, [a, b, c]: [Vector3<T>; 3]) {
         let zero = T::zero();
-        let [a, b, c] = vertices.map(|i| self.points[i]);
         let doubled_area = (b - a).cross(&(c - a));
         let doubled_area_norm = doubled_area.norm();
         let full_area = doubled_area_norm * T::lit(0.5);

@@ -166,6 +166,11 @@ pub(crate) fn sum_lanes<T: Real>(lanes: &[T; LANES]) -> T {
     lanes.iter().fold(T::zero(), |acc, &v| acc + v)
 }
 
+/// The corners (relative to the centre of mass) of the hull triangles a batch's lanes came
+/// from, carried with the batch where the solver has them at hand (the step without
+/// pieces, which does not fill the per-vertex points).
+pub(crate) type TriangleCorners<T> = [[Vector3<T>; 3]; LANES];
+
 /// What a lane of [`SubmergedLanes`] holds besides its geometry.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneEntry {

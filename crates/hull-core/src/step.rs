@@ -27,7 +27,7 @@ use crate::hull::Hull;
 use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
 };
-use crate::hydrostatics::{Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes};
+use crate::hydrostatics::{Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, TriangleCorners};
 use crate::water::{QUERY_LANES, WaterSurface};
 
 // The vertices' lanes are the water query's.
@@ -70,7 +70,8 @@ impl<T: Real> BodyPose<T> {
 pub struct StepBuffers<'a, T: nalgebra::Scalar> {
     /// World positions of the vertices, m (the water query points).
     pub points_ws: &'a mut [Point3<T>],
-    /// Vertex positions relative to the centre of mass, world orientation, m.
+    /// Vertex positions relative to the centre of mass, world orientation, m. The steps
+    /// without pieces do not use it (it may be empty for them).
     pub points_rel: &'a mut [Vector3<T>],
     /// Vertex heights above the water `h = y − η`, m.
     pub heights: &'a mut [T],
@@ -305,9 +306,15 @@ pub(crate) trait PassVisitor<T: Real> {
     const VISITS_DRY: bool;
     /// Whether the submerged pieces are handed to the visitor at all.
     const SUMS_PIECES: bool;
-    /// A batch of `count` submerged pieces, just summed (see
-    /// [`HydrodynamicPass::submerged_batch`]).
-    fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize);
+    /// A batch of `count` submerged pieces, just summed, with their hull triangles' corners
+    /// where the pass has them (see [`HydrodynamicPass::submerged_batch`]).
+    fn submerged_batch(
+        &mut self,
+        lanes: &SubmergedLanes<T>,
+        entries: &[LaneEntry; LANES],
+        count: usize,
+        corners: Option<&TriangleCorners<T>>,
+    );
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
     /// The lanes of a body-frame block with `dry[l] = 1` (mesh indices `triangles`), from
@@ -330,7 +337,14 @@ impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
     const SUMS_PIECES: bool = false;
     #[inline(always)]
-    fn submerged_batch(&mut self, _: &SubmergedLanes<T>, _: &[LaneEntry; LANES], _: usize) {}
+    fn submerged_batch(
+        &mut self,
+        _: &SubmergedLanes<T>,
+        _: &[LaneEntry; LANES],
+        _: usize,
+        _: Option<&TriangleCorners<T>>,
+    ) {
+    }
     #[inline(always)]
     fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
     #[inline(always)]
@@ -352,8 +366,14 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
     const VISITS_DRY: bool = true;
     const SUMS_PIECES: bool = true;
     #[inline(always)]
-    fn submerged_batch(&mut self, lanes: &SubmergedLanes<T>, entries: &[LaneEntry; LANES], count: usize) {
-        HydrodynamicPass::submerged_batch(self, lanes, entries, count);
+    fn submerged_batch(
+        &mut self,
+        lanes: &SubmergedLanes<T>,
+        entries: &[LaneEntry; LANES],
+        count: usize,
+        corners: Option<&TriangleCorners<T>>,
+    ) {
+        HydrodynamicPass::submerged_batch(self, lanes, entries, count, corners);
     }
     #[inline(always)]
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
@@ -456,7 +476,7 @@ fn fused_pass<T: Real, V: PassVisitor<T>>(
         }
     }
     if lanes.len > 0 {
-        flush(&mut lanes, &entries, visitor);
+        flush(&mut lanes, &entries, None, visitor);
     }
     (totals.pressure, totals.doubled_area) = lanes.totals();
     totals
@@ -486,21 +506,23 @@ impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
         self.entries[self.lanes.len % LANES] = LaneEntry { triangle: t, vertices, kind };
         self.lanes.push(&piece.points, piece.depths);
         if self.lanes.len == LANES {
-            flush(self.lanes, self.entries, self.visitor);
+            flush(self.lanes, self.entries, None, self.visitor);
         }
     }
 }
 
-/// Sums the gathered pieces and hands them to the visitor.
+/// Sums the gathered pieces and hands them to the visitor, with their hull triangles'
+/// corners if the pass has them.
 #[inline(always)]
 pub(crate) fn flush<T: Real, V: PassVisitor<T>>(
     lanes: &mut SubmergedLanes<T>,
     entries: &[LaneEntry; LANES],
+    corners: Option<&TriangleCorners<T>>,
     visitor: &mut V,
 ) {
     let count = lanes.len;
     lanes.sum_batch();
-    visitor.submerged_batch(lanes, entries, count);
+    visitor.submerged_batch(lanes, entries, count, corners);
 }
 
 /// Sums one waterline segment and stores it.
@@ -745,10 +767,10 @@ impl<'a, T: Real> BodyFrame<'a, T> {
 /// (`Rᵀ v`), the terms summed there, and every wrench turned back (`R F`, `R τ`): the
 /// formulas do not depend on the frame. Buffers: `buffers.previous_flux` as in
 /// [`compute_forces`] (the same history, so the two steps can be mixed on one body); in
-/// water that is not still, `buffers.heights` (one per vertex); with a hydrodynamic term on,
-/// `buffers.points_rel` (one per vertex, written with the body-frame `v − G`), and in water
-/// whose velocity is not uniform, for the terms that read it, `buffers.water_velocities` and
-/// `buffers.points_ws` (the vertices' world points).
+/// water that is not still, `buffers.heights` (one per vertex); in water whose velocity is
+/// not uniform, for the terms that read it, `buffers.water_velocities` and
+/// `buffers.points_ws` (the vertices' world points). `buffers.points_rel` is neither read
+/// nor written (it may be empty): the cut triangles' corners come from the blocks.
 ///
 /// Errors as [`compute_forces`], and [`StepError::NoTriangleBlocks`] for a hull without
 /// blocks.
@@ -766,11 +788,8 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
 ) -> Result<WaterForces<T>, StepError> {
     check_force_inputs(hull, motion, dt, fluid, params, buffers.previous_flux.len())?;
     let n = hull.vertices().len();
-    if params.needs_pass() {
-        check_len(BufferKind::PointsRelative, buffers.points_rel.len(), n)?;
-    }
     let frame = BodyFrame::new(hull, pose)?;
-    let StepBuffers { points_ws, points_rel, heights, water_velocities, previous_flux, .. } = buffers;
+    let StepBuffers { points_ws, heights, water_velocities, previous_flux, .. } = buffers;
     // The water's velocity per vertex needs the vertices' world points and heights.
     let uniform_velocity = water.uniform_velocity();
     let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
@@ -779,10 +798,6 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
     let mut breakdown = ForceBreakdown::zero();
     let sums = if params.needs_pass() {
         let to_body = frame.rotation.transpose();
-        let points_rel = &mut points_rel[..n];
-        for (v, rel) in hull.vertices().iter().zip(points_rel.iter_mut()) {
-            *rel = v - pose.center_of_mass;
-        }
         let water_velocity = match (uniform_velocity, &heights) {
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
             (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
@@ -818,7 +833,8 @@ pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
             &body_params,
             hull.properties().area,
             previous_flux,
-            points_rel,
+            // The cut triangles' corners come with their batches.
+            &[],
             water_velocity,
             to_body * relative_velocity,
         );
