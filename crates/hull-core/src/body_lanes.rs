@@ -441,12 +441,14 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     for (b, block) in blocks.iter().enumerate() {
         let first = b * LANES;
         let lanes_here = LANES.min(triangle_count - first);
+        // One for the lanes that hold a triangle (all but the last block's tail).
+        let valid: [T; LANES] = core::array::from_fn(|l| if l < lanes_here { T::one() } else { zero });
         if let HeightSource::PerVertex { floor: Some(floor), .. } = heights {
             // Above the water's highest elevation as a whole: dry, whatever the water does.
             let (hc, r, margin) = box_heights(&block.bounds, &floor.k, floor.h0);
             if hc - r > margin + floor.slack {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                    hand_over_dry(block, &valid, offset, visitor);
                 }
                 continue;
             }
@@ -456,13 +458,13 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             if hc + r < -margin {
                 whole_blocks.add(&block.integrals);
                 if V::SUMS_PIECES {
-                    hand_over_whole(block, lanes_here, &[true; LANES], offset, visitor);
+                    hand_over_whole(block, &valid, offset, visitor);
                 }
                 continue;
             }
             if hc - r > margin {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                    hand_over_dry(block, &valid, offset, visitor);
                 }
                 continue;
             }
@@ -488,21 +490,25 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                 }
                 if wet.iter().fold(0, |a, &w| a | w) == 0 {
                     if V::VISITS_DRY {
-                        hand_over_dry(block, lanes_here, &[true; LANES], offset, visitor);
+                        hand_over_dry(block, &valid, offset, visitor);
                     }
                     continue;
                 }
             }
         }
-        let crossed = sum_whole(&block.corners, &block.area_vectors, &h, &mut whole_sums);
-        let [h1, h2, h3] = &h;
+        let mut masks = LaneMasks { whole: [zero; LANES], dry: [zero; LANES] };
+        let with_masks = V::SUMS_PIECES || V::VISITS_DRY;
+        let crossed = match with_masks {
+            true => sum_whole::<T, true>(&block.corners, &block.area_vectors, &h, &valid, &mut whole_sums, &mut masks),
+            false => {
+                sum_whole::<T, false>(&block.corners, &block.area_vectors, &h, &valid, &mut whole_sums, &mut masks)
+            }
+        };
         if V::SUMS_PIECES {
-            let whole: [bool; LANES] = core::array::from_fn(|l| h1[l] < zero && h2[l] < zero && h3[l] < zero);
-            hand_over_whole(block, lanes_here, &whole, offset, visitor);
+            hand_over_whole(block, &masks.whole, offset, visitor);
         }
         if V::VISITS_DRY {
-            let dry: [bool; LANES] = core::array::from_fn(|l| h1[l] >= zero && h2[l] >= zero && h3[l] >= zero);
-            hand_over_dry(block, lanes_here, &dry, offset, visitor);
+            hand_over_dry(block, &masks.dry, offset, visitor);
         }
         if crossed.iter().fold(0, |a, &c| a | c) == 0 {
             continue;
@@ -564,45 +570,36 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     }
 }
 
-/// Hands the block's lanes `whole[l]` (of the first `lanes`), triangles submerged whole, to
-/// the visitor, if there are any.
+/// Hands the block's lanes with `whole[l] = 1` (zero elsewhere), triangles submerged whole,
+/// to the visitor, if there are any.
 #[inline(always)]
 fn hand_over_whole<T: Real, V: PassVisitor<T>>(
     block: &TriangleBlock<T>,
-    lanes: usize,
-    whole: &[bool; LANES],
+    whole: &[T; LANES],
     offset: &Vector3<T>,
     visitor: &mut V,
 ) {
-    let mut mask = [T::zero(); LANES];
-    let mut any = false;
-    for l in 0..lanes {
-        if whole[l] {
-            mask[l] = T::one();
-            any = true;
-        }
-    }
-    if any {
-        visitor.whole_lanes(block, offset, &mask);
+    if whole.iter().fold(T::zero(), |a, &m| a + m) > T::zero() {
+        visitor.whole_lanes(block, offset, whole);
     }
 }
 
-/// Hands the block's dry lanes `dry[l]` (of the first `lanes`) to the visitor.
+/// Hands the block's lanes with `dry[l] = 1` (zero elsewhere) to the visitor.
 #[inline(always)]
 fn hand_over_dry<T: Real, V: PassVisitor<T>>(
     block: &TriangleBlock<T>,
-    lanes: usize,
-    dry: &[bool; LANES],
+    dry: &[T; LANES],
     offset: &Vector3<T>,
     visitor: &mut V,
 ) {
-    let mut mask = [T::zero(); LANES];
-    for (l, m) in mask.iter_mut().enumerate().take(lanes) {
-        if dry[l] {
-            *m = T::one();
-        }
-    }
-    visitor.dry_lanes(&block.triangles, &block.area_vectors, &block.corners, offset, &mask);
+    visitor.dry_lanes(&block.triangles, &block.area_vectors, &block.corners, offset, dry);
+}
+
+/// Which lanes of a block are submerged whole and which are dry (one, zero elsewhere),
+/// for the visitor.
+struct LaneMasks<T> {
+    whole: [T; LANES],
+    dry: [T; LANES],
 }
 
 /// Corner heights `h = h₀ + k · v` of a block in still water.
@@ -621,17 +618,21 @@ fn linear_heights<T: Real>(corners: &[[T; LANES]; 9], k: &Vector3<T>, h0: T, h: 
 
 /// Adds the pressure sums of the block's triangles submerged whole to `sums` (`S_F`, `S_τ`
 /// and `Σ |c|` by lane, the formulas of [`PressureSums::add`]); returns which lanes the
-/// surface crosses (non-zero), for the cut.
+/// surface crosses (non-zero), for the cut. With `MASKS`, also which of the `valid` lanes
+/// are submerged whole and which dry, in `masks` (in the loop that compares the heights
+/// anyway, as vector code).
 ///
 /// Not inlined: inside the pass (with the cut below it) the compiler keeps this loop scalar;
 /// alone it turns it into vector code (45 instead of 112 instructions per triangle, by
 /// `scripts/bench-guard`). The call costs little against eight triangles.
 #[inline(never)]
-fn sum_whole<T: Real>(
+fn sum_whole<T: Real, const MASKS: bool>(
     corners: &[[T; LANES]; 9],
     area_vectors: &[[T; LANES]; 4],
     h: &[[T; LANES]; 3],
+    valid: &[T; LANES],
     sums: &mut [[T; LANES]; 7],
+    masks: &mut LaneMasks<T>,
 ) -> [u32; LANES] {
     let (zero, one) = (T::zero(), T::one());
     let [ax, ay, az, bx, by, bz, cx, cy, cz] = corners;
@@ -645,6 +646,10 @@ fn sum_whole<T: Real>(
         // Masked rather than branched: a lane that is not submerged whole gets zero depths,
         // hence adds zero.
         let m = if whole { one } else { zero };
+        if MASKS {
+            masks.whole[l] = m * valid[l];
+            masks.dry[l] = if (h1 >= zero) & (h2 >= zero) & (h3 >= zero) { valid[l] } else { zero };
+        }
         let (d1, d2, d3) = (-h1 * m, -h2 * m, -h3 * m);
         let sum_d = d1 + d2 + d3;
         let (w1, w2, w3) = (sum_d + d1, sum_d + d2, sum_d + d3);
