@@ -699,8 +699,16 @@ mod tests {
         linear_heights(&blocks[0].corners, &k, h0, &mut h);
         assert!(h.iter().flatten().all(|&h| h < 0.0));
         let mut lanes = [[0.0; LANES]; 7];
-        let crossed = sum_whole(&blocks[0].corners, &blocks[0].area_vectors, &h, &mut lanes);
+        let mut masks = LaneMasks { whole: [0.0; LANES], dry: [0.0; LANES] };
+        let (corners, area_vectors) = (&blocks[0].corners, &blocks[0].area_vectors);
+        let crossed = sum_whole::<_, true>(corners, area_vectors, &h, &[1.0; LANES], &mut lanes, &mut masks);
         assert_eq!(crossed, [0; LANES]);
+        assert_eq!((masks.whole, masks.dry), ([1.0; LANES], [0.0; LANES]));
+        // Out of the water, with the last three lanes past the hull's end: dry where valid.
+        linear_heights(&blocks[0].corners, &k, 3.0, &mut h);
+        let valid = core::array::from_fn(|l| if l < 5 { 1.0 } else { 0.0 });
+        sum_whole::<_, true>(corners, area_vectors, &h, &valid, &mut lanes, &mut masks);
+        assert_eq!((masks.whole, masks.dry), ([0.0; LANES], valid));
         let sum = |a: &[f64; LANES]| a.iter().sum::<f64>();
         let (force, torque) = blocks[0].integrals.sums(&k, h0);
         let (f_lanes, t_lanes) = (
