@@ -919,14 +919,15 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     #[inline(always)]
     fn slam_lanes(&mut self, k: &BatchKinematics<T>, g: &[[T; LANES]; 3], previous: &[T; LANES]) {
         let zero = T::zero();
-        let mut hits = 0u32;
+        // A word per lane, not a bit: packing the bits took a shift and an or per lane.
+        let mut hits = [0u32; LANES];
         for (l, &previous) in previous.iter().enumerate() {
-            let hit = (k.flux[l] > previous) & (k.area[l] > zero) & (k.speed[l] > zero) & (k.cos[l] > zero);
-            hits |= (hit as u32) << l;
+            hits[l] = ((k.flux[l] > previous) & (k.area[l] > zero) & (k.speed[l] > zero) & (k.cos[l] > zero)) as u32;
         }
-        while hits != 0 {
-            let l = hits.trailing_zeros() as usize;
-            hits &= hits - 1;
+        if hits.iter().fold(0, |a, &h| a | h) == 0 {
+            return;
+        }
+        for l in (0..LANES).filter(|&l| hits[l] != 0) {
             let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
             self.slam(k.flux[l], previous[l], k.area[l], k.area[l], k.speed[l], k.cos[l], &k.velocity(l), &at);
         }
