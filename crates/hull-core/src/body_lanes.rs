@@ -40,7 +40,7 @@ use crate::Real;
 use crate::clip::{SubmergedTriangle, TriangleCut, check_len, cut_triangle};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
-use crate::hydrostatics::{LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, sum_lanes};
+use crate::hydrostatics::{CutTriangle, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, sum_lanes};
 use crate::step::{PassVisitor, flush};
 
 /// Eight hull triangles in the body frame, relative to the hull's centroid `O`, one
@@ -433,22 +433,26 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
     // The cut pieces, summed here and handed to the visitor.
     let mut cut_lanes = SubmergedLanes::new();
     let mut cut_entries = [LaneEntry::EMPTY; LANES];
-    let mut cut_corners = [[Vector3::zeros(); 3]; LANES];
+    let mut cut_triangles = [CutTriangle::of_corners([Vector3::zeros(); 3]); LANES];
     let mut waterline_length = zero;
     // The blocks under water as a whole, in still water: their integrals (applied once at
     // the end), no pass over their lanes.
     let mut whole_blocks = BlockIntegrals::zero();
+    // One for the lanes that hold a triangle: all of them but the last block's tail (built
+    // once here: per block, the compiler built the array lane by lane).
+    let every_lane = [T::one(); LANES];
+    let mut last_lanes = [zero; LANES];
+    last_lanes[..(triangle_count - 1) % LANES + 1].fill(T::one());
     for (b, block) in blocks.iter().enumerate() {
         let first = b * LANES;
         let lanes_here = LANES.min(triangle_count - first);
-        // One for the lanes that hold a triangle (all but the last block's tail).
-        let valid: [T; LANES] = core::array::from_fn(|l| if l < lanes_here { T::one() } else { zero });
+        let valid = if lanes_here == LANES { &every_lane } else { &last_lanes };
         if let HeightSource::PerVertex { floor: Some(floor), .. } = heights {
             // Above the water's highest elevation as a whole: dry, whatever the water does.
             let (hc, r, margin) = box_heights(&block.bounds, &floor.k, floor.h0);
             if hc - r > margin + floor.slack {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, &valid, offset, visitor);
+                    hand_over_dry(block, valid, offset, visitor);
                 }
                 continue;
             }
@@ -458,13 +462,13 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             if hc + r < -margin {
                 whole_blocks.add(&block.integrals);
                 if V::SUMS_PIECES {
-                    hand_over_whole(block, &valid, offset, visitor);
+                    hand_over_whole(block, valid, offset, visitor);
                 }
                 continue;
             }
             if hc - r > margin {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, &valid, offset, visitor);
+                    hand_over_dry(block, valid, offset, visitor);
                 }
                 continue;
             }
@@ -490,7 +494,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                 }
                 if wet.iter().fold(0, |a, &w| a | w) == 0 {
                     if V::VISITS_DRY {
-                        hand_over_dry(block, &valid, offset, visitor);
+                        hand_over_dry(block, valid, offset, visitor);
                     }
                     continue;
                 }
@@ -499,10 +503,8 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
         let mut masks = LaneMasks { whole: [zero; LANES], dry: [zero; LANES] };
         let with_masks = V::SUMS_PIECES || V::VISITS_DRY;
         let crossed = match with_masks {
-            true => sum_whole::<T, true>(&block.corners, &block.area_vectors, &h, &valid, &mut whole_sums, &mut masks),
-            false => {
-                sum_whole::<T, false>(&block.corners, &block.area_vectors, &h, &valid, &mut whole_sums, &mut masks)
-            }
+            true => sum_whole::<T, true>(&block.corners, &block.area_vectors, &h, valid, &mut whole_sums, &mut masks),
+            false => sum_whole::<T, false>(&block.corners, &block.area_vectors, &h, valid, &mut whole_sums, &mut masks),
         };
         if V::SUMS_PIECES {
             hand_over_whole(block, &masks.whole, offset, visitor);
@@ -521,15 +523,18 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             };
             let vertices = [0, 1, 2].map(|c| block.vertices[c][l] as usize);
             let corners = [corner(0), corner(1), corner(2)];
+            let [cx, cy, cz, norm] = &block.area_vectors;
+            let cut =
+                CutTriangle { corners, doubled_area: Vector3::new(cx[l], cy[l], cz[l]), doubled_area_norm: norm[l] };
             let mut push = |piece: &SubmergedTriangle<T>, kind: LaneKind| {
                 let slot = cut_lanes.len % LANES;
                 cut_entries[slot] = LaneEntry { triangle: t, vertices, kind };
                 if V::SUMS_PIECES {
-                    cut_corners[slot] = corners;
+                    cut_triangles[slot] = cut;
                 }
                 cut_lanes.push(&piece.points, piece.depths);
                 if cut_lanes.len == LANES {
-                    flush(&mut cut_lanes, &cut_entries, Some(&cut_corners), visitor);
+                    flush(&mut cut_lanes, &cut_entries, Some(&cut_triangles), visitor);
                 }
             };
             match cut_triangle(corners, [h[0][l], h[1][l], h[2][l]], t as u32) {
@@ -549,7 +554,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
         }
     }
     if cut_lanes.len > 0 {
-        flush(&mut cut_lanes, &cut_entries, Some(&cut_corners), visitor);
+        flush(&mut cut_lanes, &cut_entries, Some(&cut_triangles), visitor);
     }
     let (cut, cut_area) = cut_lanes.totals();
     let sum = sum_lanes::<T>;

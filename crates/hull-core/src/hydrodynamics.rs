@@ -53,7 +53,7 @@ use nalgebra::Vector3;
 use crate::Real;
 use crate::body_lanes::TriangleBlock;
 use crate::error::StepError;
-use crate::hydrostatics::{LANES, LaneEntry, LaneKind, SubmergedLanes, TriangleCorners, sum_lanes};
+use crate::hydrostatics::{CutTriangle, CutTriangles, LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
 use crate::step::Wrench;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
@@ -659,7 +659,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        triangle_corners: Option<&TriangleCorners<T>>,
+        cut_triangles: Option<&CutTriangles<T>>,
     ) {
         let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
         let (zero, one) = (T::zero(), T::one());
@@ -677,7 +677,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                         continue;
                     }
                     let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
-                    let corners = self.corners_of(triangle_corners, l, entry);
+                    let corners = match cut_triangles {
+                        Some(carried) => carried[l].corners,
+                        None => entry.vertices.map(|i| self.points[i]),
+                    };
                     let u = interpolate(corners, velocities, entry.vertices, entry.kind, &at);
                     (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
                 }
@@ -716,20 +719,13 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 sums.moment += Vector3::new(g[0][l], g[1][l], g[2][l]) * k.area[l];
                 sums.velocity += k.velocity(l) * k.area[l];
                 if entry.kind == LaneKind::LastPiece {
-                    let corners = self.corners_of(triangle_corners, l, entry);
-                    self.end_cut_triangle(entry.triangle, corners);
+                    let triangle = match cut_triangles {
+                        Some(carried) => carried[l],
+                        None => CutTriangle::of_corners(entry.vertices.map(|i| self.points[i])),
+                    };
+                    self.end_cut_triangle(entry.triangle, &triangle);
                 }
             }
-        }
-    }
-
-    /// The corners (relative to G) of lane `l`'s hull triangle: carried with the batch, or
-    /// looked up from its vertex indices.
-    #[inline(always)]
-    fn corners_of(&self, carried: Option<&TriangleCorners<T>>, l: usize, entry: &LaneEntry) -> [Vector3<T>; 3] {
-        match carried {
-            Some(corners) => corners[l],
-            None => entry.vertices.map(|i| self.points[i]),
         }
     }
 
@@ -965,13 +961,12 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// The end of a cut hull triangle `t` (corners relative to G), after its last piece:
+    /// The end of a cut hull triangle `t`, after its last piece:
     /// its slamming from the pieces' sums, and the air on its dry part.
     #[inline(always)]
-    fn end_cut_triangle(&mut self, t: usize, [a, b, c]: [Vector3<T>; 3]) {
+    fn end_cut_triangle(&mut self, t: usize, triangle: &CutTriangle<T>) {
         let zero = T::zero();
-        let doubled_area = (b - a).cross(&(c - a));
-        let doubled_area_norm = doubled_area.norm();
+        let CutTriangle { corners: [a, b, c], doubled_area, doubled_area_norm } = *triangle;
         let full_area = doubled_area_norm * T::lit(0.5);
         let sums = self.triangle;
         self.triangle = CutTriangleSums::zero();

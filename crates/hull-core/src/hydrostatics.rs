@@ -166,10 +166,30 @@ pub(crate) fn sum_lanes<T: Real>(lanes: &[T; LANES]) -> T {
     lanes.iter().fold(T::zero(), |acc, &v| acc + v)
 }
 
-/// The corners (relative to the centre of mass) of the hull triangles a batch's lanes came
-/// from, carried with the batch where the solver has them at hand (the step without
-/// pieces, which does not fill the per-vertex points).
-pub(crate) type TriangleCorners<T> = [[Vector3<T>; 3]; LANES];
+/// A hull triangle that the surface cuts, as the hydrodynamic terms read it at its last
+/// piece: corners relative to the centre of mass and doubled area vector
+/// `c = (b − a) × (c − a)` with its norm `|c|` (m, m², m²).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CutTriangle<T: nalgebra::Scalar> {
+    pub(crate) corners: [Vector3<T>; 3],
+    pub(crate) doubled_area: Vector3<T>,
+    pub(crate) doubled_area_norm: T,
+}
+
+impl<T: Real> CutTriangle<T> {
+    /// From its corners (relative to the centre of mass).
+    #[inline(always)]
+    pub(crate) fn of_corners(corners: [Vector3<T>; 3]) -> Self {
+        let [a, b, c] = corners;
+        let doubled_area = (b - a).cross(&(c - a));
+        Self { corners, doubled_area, doubled_area_norm: doubled_area.norm() }
+    }
+}
+
+/// The hull triangles a batch's lanes came from, carried with the batch where the solver
+/// has them at hand (the step without pieces: from its blocks, with the area vectors they
+/// keep, instead of the per-vertex points it does not fill).
+pub(crate) type CutTriangles<T> = [CutTriangle<T>; LANES];
 
 /// What a lane of [`SubmergedLanes`] holds besides its geometry.
 #[derive(Clone, Copy, Debug)]

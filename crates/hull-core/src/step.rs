@@ -27,7 +27,7 @@ use crate::hull::Hull;
 use crate::hydrodynamics::{
     BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
 };
-use crate::hydrostatics::{Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes, TriangleCorners};
+use crate::hydrostatics::{CutTriangles, Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes};
 use crate::water::{QUERY_LANES, WaterSurface};
 
 // The vertices' lanes are the water query's.
@@ -313,7 +313,7 @@ pub(crate) trait PassVisitor<T: Real> {
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        corners: Option<&TriangleCorners<T>>,
+        corners: Option<&CutTriangles<T>>,
     );
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
@@ -342,7 +342,7 @@ impl<T: Real> PassVisitor<T> for () {
         _: &SubmergedLanes<T>,
         _: &[LaneEntry; LANES],
         _: usize,
-        _: Option<&TriangleCorners<T>>,
+        _: Option<&CutTriangles<T>>,
     ) {
     }
     #[inline(always)]
@@ -371,7 +371,7 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        corners: Option<&TriangleCorners<T>>,
+        corners: Option<&CutTriangles<T>>,
     ) {
         HydrodynamicPass::submerged_batch(self, lanes, entries, count, corners);
     }
@@ -517,7 +517,7 @@ impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
 pub(crate) fn flush<T: Real, V: PassVisitor<T>>(
     lanes: &mut SubmergedLanes<T>,
     entries: &[LaneEntry; LANES],
-    corners: Option<&TriangleCorners<T>>,
+    corners: Option<&CutTriangles<T>>,
     visitor: &mut V,
 ) {
     let count = lanes.len;
