@@ -1,4 +1,5 @@
-//! Many boats through rapier: 1, 10, 100, 1000 boats of ~1.5k triangles in a JONSWAP sea,
+//! Many boats through rapier: 1, 10, 100, 1000 boats of ~1k triangles (one shared hull) in a
+//! JONSWAP sea,
 //! water forces alone (`FloatingBodySet::update`) and water forces plus `PhysicsWorld::step`;
 //! the water forces alone in still water; and the cost of recording to MCAP (`recording/*`).
 //! With `--features parallel` the water forces run on rayon's pool.
@@ -11,29 +12,39 @@ use hull_core::HydrodynamicParams;
 use hull_core::water::{FlatWater, SeaState, WaterSurface};
 use hull_rapier::FloatingBodySet;
 use hull_rapier::record::{RecordOptions, Recorder};
-use hull_validation::workload::wigley_fleet;
+use hull_validation::workload::{FleetHull, wigley_fleet};
 use rapier3d::prelude::*;
 
-fn scene(boats: usize, keep_pieces: bool) -> (PhysicsWorld, FloatingBodySet) {
-    wigley_fleet(boats, keep_pieces, HydrodynamicParams::default())
+fn scene(boats: usize, hull: FleetHull, keep_pieces: bool) -> (PhysicsWorld, FloatingBodySet) {
+    wigley_fleet(boats, hull, keep_pieces, HydrodynamicParams::default())
 }
 
 fn bodies(c: &mut Criterion) {
     let sea = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).with_seed(5).airy::<f32>(8).unwrap();
-    fleets(c, "bodies", &sea, true, true);
+    fleets(c, "bodies", &sea, FleetHull::Shared, true, true);
     // Still water: the target case (every force on, no wave queries).
-    fleets(c, "bodies_still_water", &FlatWater::new(0.0f32), false, true);
+    let still = FlatWater::new(0.0f32);
+    fleets(c, "bodies_still_water", &still, FleetHull::Shared, false, true);
     // The same without the pieces (`FloatingBody::keep_pieces` off).
-    fleets(c, "bodies_still_water_no_pieces", &FlatWater::new(0.0f32), false, false);
+    fleets(c, "bodies_still_water_no_pieces", &still, FleetHull::Shared, false, false);
+    // And with a copy of the hull per boat.
+    fleets(c, "bodies_still_water_no_pieces_copies", &still, FleetHull::Copies, false, false);
 }
 
 /// 1 to 1000 boats in `water`: the water forces, and with `and_step` also the forces plus
 /// `PhysicsWorld::step`.
-fn fleets<W: WaterSurface<f32> + Sync>(c: &mut Criterion, name: &str, water: &W, and_step: bool, keep_pieces: bool) {
+fn fleets<W: WaterSurface<f32> + Sync>(
+    c: &mut Criterion,
+    name: &str,
+    water: &W,
+    hull: FleetHull,
+    and_step: bool,
+    keep_pieces: bool,
+) {
     let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for boats in [1, 10, 100, 1000] {
-        let (mut world, mut floating) = scene(boats, keep_pieces);
+        let (mut world, mut floating) = scene(boats, hull, keep_pieces);
         group.throughput(Throughput::Elements(boats as u64));
         group.bench_with_input(BenchmarkId::new("water_forces", boats), &boats, |b, _| {
             b.iter(|| floating.update_world(&mut world, water))
@@ -90,7 +101,7 @@ fn recording(c: &mut Criterion) {
     let with_water = RecordOptions::default();
     let without_water = RecordOptions { water_patch: None, ..RecordOptions::default() };
     for (name, options) in [("off", None), ("on", Some(with_water)), ("on_without_water", Some(without_water))] {
-        let (mut world, mut floating) = scene(boats, true);
+        let (mut world, mut floating) = scene(boats, FleetHull::Shared, true);
         let mut recorder = options.map(|o| Recorder::new(Discard::default(), o).unwrap());
         let mut time = 0.0f64;
         group.bench_function(name, |b| {

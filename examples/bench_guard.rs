@@ -8,14 +8,17 @@
 //! `all_no_pieces`, `compute_forces_without_pieces` with every term on) on a heeled,
 //! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
 //! after one warm-up call; with `fleet`, `FloatingBodySet::update_world` on the 100 Wigley
-//! boats of `benches/bodies.rs` (998 triangles each, every force on, no pieces kept).
+//! boats of `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces
+//! kept).
 //! `scripts/bench-guard` counts only the instructions inside the `guarded_*` functions
 //! (`--toggle-collect`) and divides by the calls × triangles this prints.
 
 use hull_core::water::{FlatWater, HeightField};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
 use hull_rapier::FloatingBodySet;
-use hull_validation::workload::{bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet};
+use hull_validation::workload::{
+    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
+};
 use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
 
@@ -107,7 +110,7 @@ fn guarded_fleet(floating: &mut FloatingBodySet, world: &mut PhysicsWorld, water
 fn main() {
     let mode = std::env::args().nth(1).unwrap_or_else(|| "hydrostatics".into());
     if mode == "fleet" {
-        let (mut world, mut floating) = wigley_fleet(100, false, HydrodynamicParams::default());
+        let (mut world, mut floating) = wigley_fleet(100, FleetHull::Shared, false, HydrodynamicParams::default());
         let water = FlatWater::new(0.0f32);
         for _ in 0..=ITERATIONS {
             guarded_fleet(&mut floating, &mut world, black_box(&water));

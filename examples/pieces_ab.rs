@@ -9,7 +9,9 @@
 
 use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{Fluid, Hull, HydrodynamicParams, Scratch};
-use hull_validation::workload::{bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet};
+use hull_validation::workload::{
+    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
+};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -84,11 +86,15 @@ fn main() {
         steps(&format!("hydrostatics, height field, {n}"), &view, &grid, false, calls);
     }
     let water = FlatWater::new(0.0f32);
-    for (name, damping_only) in [("100 boats, every force", false), ("100 boats, hydrostatics + damping", true)] {
-        // The `bodies_still_water` fleet of `benches/bodies.rs`.
+    for (name, damping_only, hull) in [
+        ("100 boats, every force", false, FleetHull::Shared),
+        ("100 boats, hydrostatics + damping", true, FleetHull::Shared),
+        ("100 boats, every force, hull copies", false, FleetHull::Copies),
+    ] {
+        // The `bodies_still_water` fleets of `benches/bodies.rs`.
         let terms = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
-        let (mut wa, mut fa) = wigley_fleet(100, true, terms);
-        let (mut wb, mut fb) = wigley_fleet(100, false, terms);
+        let (mut wa, mut fa) = wigley_fleet(100, hull, true, terms);
+        let (mut wb, mut fb) = wigley_fleet(100, hull, false, terms);
         let triangles = fleet_triangles(&fa);
         ab(name, triangles, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
     }

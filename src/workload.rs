@@ -8,6 +8,8 @@
 //! benches' waves and the grid filled from them. And the
 //! fleet of `benches/bodies.rs` and `examples/pieces_ab.rs`: Wigley boats through rapier.
 
+use std::sync::Arc;
+
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{AiryWaves, HeightField, WaveComponent};
@@ -73,17 +75,30 @@ pub fn fleet_triangles(floating: &FloatingBodySet) -> usize {
     floating.iter().flat_map(|(_, body)| body.parts()).map(|part| part.mesh().triangles().len()).sum()
 }
 
+/// How the boats of a fleet hold their hull.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FleetHull {
+    /// One mesh for all ([`HullSource::Shared`]): what a game does with many boats of one
+    /// model, and the fleet the targets are measured on.
+    Shared,
+    /// A copy per boat ([`HullSource::Mesh`]): the same work, with a hundred times the
+    /// triangle blocks to bring through the cache each frame.
+    Copies,
+}
+
 /// `boats` Wigley hulls of 998 triangles (8 × 1.3 × 0.5 m, 20 × 8 panels: the targets'
 /// "1k triangles"; until the seventh session 30 × 8, 1 498) at rest on a grid
 /// at y = 0, each with `terms` plus damping with a 2 s decay, and `keep_pieces` set.
 pub fn wigley_fleet(
     boats: usize,
+    hull: FleetHull,
     keep_pieces: bool,
     terms: HydrodynamicParams<f32>,
 ) -> (PhysicsWorld, FloatingBodySet) {
     let mut world = PhysicsWorld::default();
     let mut floating = FloatingBodySet::new();
-    let hull = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 20, 8).expect("a Wigley hull is valid");
+    let mesh = shapes::wigley(8.0f32, 1.3, 0.5, 0.5, 20, 8).expect("a Wigley hull is valid");
+    let shared = Arc::new(mesh.clone());
     let mass = 1025.0 * 4.0 / 9.0 * 8.0 * 1.3 * 0.5;
     let side = (boats as f32).sqrt().ceil() as usize;
     for k in 0..boats {
@@ -91,7 +106,15 @@ pub fn wigley_fleet(
         let (body, _) = world
             .insert(RigidBodyBuilder::dynamic().translation(at), ColliderBuilder::cuboid(4.0, 0.5, 0.65).mass(mass));
         let h = floating
-            .insert(&world.bodies, &world.colliders, body, HullSource::Mesh(hull.clone()))
+            .insert(
+                &world.bodies,
+                &world.colliders,
+                body,
+                match hull {
+                    FleetHull::Shared => HullSource::Shared(shared.clone()),
+                    FleetHull::Copies => HullSource::Mesh(mesh.clone()),
+                },
+            )
             .expect("a dynamic body with a closed hull");
         let boat = floating.get_mut(h).expect("just inserted");
         boat.keep_pieces = keep_pieces;

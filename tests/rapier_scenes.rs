@@ -483,3 +483,45 @@ fn a_body_without_pieces_moves_as_one_with_them() {
     let (pa, pb) = (world_a.bodies[body_a].translation(), world_b.bodies[body_b].translation());
     assert!((pa - pb).length() < 1e-3, "{pa:?} vs {pb:?}");
 }
+
+#[test]
+fn boats_sharing_one_hull_move_as_boats_with_copies() {
+    // Two fleets of three Wigley boats, dropped and rolled differently: one holds a copy of
+    // the mesh per boat, the other shares one (`HullSource::Shared`). The same motions, bit
+    // for bit, with and without the pieces; the shared fleet's parts hold one mesh.
+    let hull = shapes::wigley(6.0f32, 1.0, 0.4, 0.4, 16, 6).unwrap();
+    let shared = std::sync::Arc::new(hull.clone());
+    let fleet = |share: bool| {
+        let mut world = world_at(60.0);
+        let mut floating = FloatingBodySet::new();
+        let mut bodies = Vec::new();
+        for k in 0..3 {
+            let (body, _) = world.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(10.0 * k as f32, 0.3 * k as f32, 0.0))
+                    .rotation(Vector::new(0.1 * k as f32, 0.0, 0.05)),
+                ColliderBuilder::cuboid(3.0, 0.4, 0.5).mass(800.0),
+            );
+            let source = if share { HullSource::Shared(shared.clone()) } else { HullSource::Mesh(hull.clone()) };
+            let h = floating.insert(&world.bodies, &world.colliders, body, source).unwrap();
+            let boat = floating.get_mut(h).unwrap();
+            boat.params = Some(HydrodynamicParams::default());
+            boat.keep_pieces = k != 1;
+            bodies.push((body, h));
+        }
+        run(&mut world, &mut floating, &FlatWater::new(0.0), 3.0);
+        let poses: Vec<_> = bodies
+            .iter()
+            .map(|&(b, _)| (world.bodies[b].translation().to_array(), world.bodies[b].rotation().to_array()))
+            .collect();
+        let meshes: Vec<*const OwnedHull<f32>> =
+            bodies.iter().map(|&(_, h)| floating.get(h).unwrap().parts()[0].mesh() as *const _).collect();
+        (poses, meshes)
+    };
+    let ((copied, copies), (shared_poses, shared_meshes)) = (fleet(false), fleet(true));
+    assert_eq!(copied, shared_poses);
+    // The water held them (under gravity alone they would be 44 m down after 3 s).
+    assert!(copied.iter().all(|(t, _)| t[1].abs() < 0.4), "the boats float: {copied:?}");
+    assert!(shared_meshes.iter().all(|&m| std::ptr::eq(m, shared_meshes[0])));
+    assert!(!std::ptr::eq(copies[0], copies[1]));
+}

@@ -1,5 +1,7 @@
 //! `hull.Hull`: a validated triangle mesh in the body frame.
 
+use std::sync::{Arc, OnceLock};
+
 use hull_core::OwnedHull;
 use hull_core::nalgebra::Point3;
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -14,13 +16,27 @@ use crate::errors::{argument, mesh};
 pub struct PyHull {
     pub inner: OwnedHull<f64>,
     closed: Result<(), hull_core::MeshError>,
+    /// The mesh in `f32` for `World` bodies, built at the first `World.add_body` and shared
+    /// by every body added with this hull (one copy of its triangle blocks for a fleet).
+    single: OnceLock<Arc<OwnedHull<f32>>>,
 }
 
 impl PyHull {
     pub fn from_parts(vertices: Vec<Point3<f64>>, tris: Vec<[u32; 3]>) -> PyResult<Self> {
         let inner = OwnedHull::new(vertices, tris).map_err(mesh)?;
         let closed = inner.as_hull().check_closed_alloc();
-        Ok(Self { inner, closed })
+        Ok(Self { inner, closed, single: OnceLock::new() })
+    }
+
+    /// The hull in `f32`, shared by the `World` bodies that use it.
+    pub fn single_precision(&self) -> PyResult<Arc<OwnedHull<f32>>> {
+        if let Some(single) = self.single.get() {
+            return Ok(single.clone());
+        }
+        let vertices = self.inner.vertices().iter().map(|p| p.cast::<f32>()).collect();
+        let built = Arc::new(OwnedHull::new(vertices, self.inner.triangles().to_vec()).map_err(mesh)?);
+        // Another thread may have set it first: the one stored is the one shared.
+        Ok(self.single.get_or_init(|| built).clone())
     }
 }
 

@@ -1,8 +1,8 @@
 //! `hull.World`: a rapier3d world of floating bodies (hull-rapier), in `f32` inside and
 //! `f64` at the Python boundary.
 
+use hull_core::HydrodynamicParams;
 use hull_core::nalgebra::{Matrix3, Point3, Quaternion, UnitQuaternion, Vector3};
-use hull_core::{HydrodynamicParams, OwnedHull};
 use hull_rapier::record::{RecordOptions, Recorder, WaterPatch};
 use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullSource, Rudder, Thruster};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -249,6 +249,8 @@ impl World {
         let (linear_damping, angular_damping) =
             (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
 
+        // Before anything is inserted, so that a mesh f32 cannot hold leaves no body behind.
+        let mesh32 = hull.single_precision()?;
         let mut this = slf.borrow_mut();
         let q = rotation.quaternion();
         let pose = Pose::from_parts(
@@ -269,14 +271,9 @@ impl World {
             let World { world, .. } = &mut *this;
             world.colliders.insert_with_parent(collider.density(0.0), body, &mut world.bodies);
         }
-        let mesh32 = OwnedHull::new(
-            hull.inner.vertices().iter().map(|p| p.cast::<f32>()).collect(),
-            hull.inner.triangles().to_vec(),
-        )
-        .map_err(crate::errors::mesh)?;
         let World { world, floating, .. } = &mut *this;
         let handle = floating
-            .insert(&world.bodies, &world.colliders, body, HullSource::Mesh(mesh32))
+            .insert(&world.bodies, &world.colliders, body, HullSource::Shared(mesh32))
             .map_err(|e| argument(e.to_string()))?;
         floating.get_mut(handle).expect("just inserted").params = params.as_ref().map(params32);
         this.entries.push(Entry { body, floating: handle });

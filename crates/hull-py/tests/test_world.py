@@ -77,3 +77,23 @@ def test_thrust_drives_a_barge() -> None:
     speed = np.linalg.norm(result.linear_velocity[-1, 0])
     assert speed > 0.5
     assert result.position[-1, 0, 0] > 5.0
+
+
+def test_bodies_added_with_one_hull_move_as_bodies_with_their_own() -> None:
+    # World.add_body shares one f32 mesh among the bodies added with the same Hull: three
+    # boats from one Hull and three from three Hull objects, dropped at different heights
+    # and tilts, move the same, bit for bit.
+    def fleet(hulls: list[hull.Hull]) -> np.ndarray:
+        world = hull.World()
+        bodies = [
+            world.add_body(h, 300.0, position=(3.0 * k, 0.2 * k, 0.0), rotation=(np.sin(0.025 * k), 0.0, 0.0, np.cos(0.025 * k)))
+            for k, h in enumerate(hulls)
+        ]
+        world.step(90)
+        return np.array([np.concatenate([b.position, b.rotation]) for b in bodies])
+
+    one = cube()
+    shared, separate = fleet([one, one, one]), fleet([cube(), cube(), cube()])
+    np.testing.assert_array_equal(shared, separate)
+    # Afloat (300 kg in a 1 m³ cube of sea water: a 0.29 m draft), not falling.
+    assert np.all(np.abs(shared[:, 1]) < 0.5)

@@ -1,5 +1,7 @@
 //! The controller: the floating bodies of a rapier world and the water forces on them.
 
+use std::sync::Arc;
+
 use hull_core::hydrodynamics::damping_wrench;
 use hull_core::nalgebra::{Point3, Vector3};
 use hull_core::water::WaterSurface;
@@ -30,13 +32,13 @@ impl FloatingBodyHandle {
 /// One hull of a floating body: its mesh (body frame) and the solver's buffers.
 #[derive(Clone, Debug)]
 pub struct HullPart {
-    mesh: OwnedHull<f32>,
+    mesh: Arc<OwnedHull<f32>>,
     scratch: Scratch<f32>,
     last: Option<WaterForces<f32>>,
 }
 
 impl HullPart {
-    fn new(mesh: OwnedHull<f32>) -> Self {
+    fn new(mesh: Arc<OwnedHull<f32>>) -> Self {
         let scratch = Scratch::new(&mesh.as_hull());
         Self { mesh, scratch, last: None }
     }
@@ -358,10 +360,11 @@ impl FloatingBodySet {
             return Err(HullRapierError::NotDynamic);
         }
         let meshes = match source {
-            HullSource::Colliders => meshes_from_colliders(rb, colliders, ShapeResolution::default())?,
-            HullSource::CollidersWith(resolution) => meshes_from_colliders(rb, colliders, resolution)?,
-            HullSource::Mesh(mesh) => vec![mesh],
-            HullSource::Meshes(meshes) => meshes,
+            HullSource::Colliders => shared(meshes_from_colliders(rb, colliders, ShapeResolution::default())?),
+            HullSource::CollidersWith(resolution) => shared(meshes_from_colliders(rb, colliders, resolution)?),
+            HullSource::Mesh(mesh) => vec![Arc::new(mesh)],
+            HullSource::Meshes(meshes) => shared(meshes),
+            HullSource::Shared(mesh) => vec![mesh],
         };
         if meshes.is_empty() {
             return Err(HullRapierError::Mesh(hull_core::MeshError::Empty));
@@ -487,6 +490,10 @@ impl FloatingBodySet {
         let dt = world.integration_parameters.dt;
         self.update(&mut world.bodies, water, dt);
     }
+}
+
+fn shared(meshes: Vec<OwnedHull<f32>>) -> Vec<Arc<OwnedHull<f32>>> {
+    meshes.into_iter().map(Arc::new).collect()
 }
 
 fn meshes_from_colliders(

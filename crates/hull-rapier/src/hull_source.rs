@@ -1,5 +1,7 @@
 //! Hull meshes from rapier colliders, or from a separate physics mesh.
 
+use std::sync::Arc;
+
 use hull_core::nalgebra::Point3;
 use hull_core::{Hull, MeshError, OwnedHull};
 use rapier3d::geometry::{Collider, ColliderHandle};
@@ -41,6 +43,10 @@ pub enum HullSource {
     Mesh(OwnedHull<f32>),
     /// Several meshes, in the body frame: a catamaran, outriggers.
     Meshes(Vec<OwnedHull<f32>>),
+    /// A mesh shared with other bodies (a fleet of one boat model): one copy of its
+    /// triangle blocks for all of them, which stays in the cache while the bodies' steps
+    /// read it in turn (each body still has its own buffers and slamming history).
+    Shared(Arc<OwnedHull<f32>>),
 }
 
 /// The hull mesh of a collider, in its parent body's frame.
