@@ -247,10 +247,11 @@ fn a_body_without_pieces_records_its_draft_from_the_vertices() {
     // The scene settled in still water, with the pieces and without: no wetted triangles
     // without, but the same draft (the deepest vertex is the pieces' deepest corner; the
     // pieces are the last update's, a step before the recorded pose, which at rest is the
-    // same pose to 0.1 mm). The Wigley boat, its centre of mass at the deck's waterline, is
-    // unstable upright and capsizes to about 56° of heel between 10 and 20 s, when rounding
-    // has grown enough to start it: at 15 s the two runs are mid-roll at different angles;
-    // by 30 s both rest at the same heel.
+    // same pose to 0.1 mm). The Wigley boat, its centre of mass at the mesh origin (the design
+    // waterline, well above its centre of buoyancy at 0.6 of its displacement), is unstable
+    // upright and capsizes to about 56° of heel between 10 and 20 s, when rounding has grown
+    // enough to start it: at 15 s the two runs are mid-roll at different angles; by 30 s both
+    // rest at the same heel.
     let last_stats = |keep_pieces: bool| {
         let (mut world, mut floating, _) = scene();
         let bodies: Vec<_> = floating.iter().map(|(h, _)| h).collect();

@@ -287,10 +287,11 @@ fn centroid<T: Real>(corners: &[Vector3<T>; 3]) -> Vector3<f64> {
 
 /// How many more levels of subdivision the vertical (y) axis gets than x and z in the sort
 /// key. A floating body is upright most of the time, so in its own frame the waterline is
-/// nearly level: cells flatter than they are wide put fewer blocks across it. For the
-/// benches' fleet of Wigley hulls at rest (`scripts/bench-guard fleet`) 0 gives 209
-/// instructions per triangle, 1: 197, 2: 189, 3: 180, 4 and more: 179; the heeled sphere's
-/// every-force step stays at 138 up to 3 and grows from 4 on (5: 145, 10: 185).
+/// nearly level: cells flatter than they are wide put fewer blocks across it. Measured when
+/// it was set (seventh session, `scripts/bench-guard`): the fleet of 1 498-triangle Wigley
+/// hulls at rest took 209 instructions per triangle with 0, 197 with 1, 189 with 2, 180
+/// with 3 and 179 with 4 or more; the heeled sphere's every-force step stayed at 138 up to
+/// 3 and grew from 4 on (5: 145, 10: 185).
 const VERTICAL_REFINEMENT: u32 = 3;
 
 /// The Z-order key of a point in the box `[lo, hi]`, interleaved: 21 bits for y, 21 −

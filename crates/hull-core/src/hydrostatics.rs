@@ -214,8 +214,8 @@ pub(crate) enum LaneKind {
     Piece,
     /// The last piece of a cut triangle.
     LastPiece,
-    /// Nothing: a lane of a body-frame block whose triangle is not submerged whole (zero
-    /// corners and area, so its terms are zero; no slamming history).
+    /// Nothing: a lane past a batch's count (zero area, so its terms are zero; no slamming
+    /// history).
     Empty,
 }
 

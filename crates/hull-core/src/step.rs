@@ -306,14 +306,14 @@ pub(crate) trait PassVisitor<T: Real> {
     const VISITS_DRY: bool;
     /// Whether the submerged pieces are handed to the visitor at all.
     const SUMS_PIECES: bool;
-    /// A batch of `count` submerged pieces, just summed, with their hull triangles' corners
-    /// where the pass has them (see [`HydrodynamicPass::submerged_batch`]).
+    /// A batch of `count` submerged pieces, just summed, with their hull triangles (corners
+    /// and area vectors) where the pass has them (see [`HydrodynamicPass::submerged_batch`]).
     fn submerged_batch(
         &mut self,
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        corners: Option<&CutTriangles<T>>,
+        cut_triangles: Option<&CutTriangles<T>>,
     );
     /// A triangle with every vertex at or above the surface.
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
@@ -371,9 +371,9 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        corners: Option<&CutTriangles<T>>,
+        cut_triangles: Option<&CutTriangles<T>>,
     ) {
-        HydrodynamicPass::submerged_batch(self, lanes, entries, count, corners);
+        HydrodynamicPass::submerged_batch(self, lanes, entries, count, cut_triangles);
     }
     #[inline(always)]
     fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
@@ -511,18 +511,18 @@ impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
     }
 }
 
-/// Sums the gathered pieces and hands them to the visitor, with their hull triangles'
-/// corners if the pass has them.
+/// Sums the gathered pieces and hands them to the visitor, with their hull triangles if the
+/// pass has them.
 #[inline(always)]
 pub(crate) fn flush<T: Real, V: PassVisitor<T>>(
     lanes: &mut SubmergedLanes<T>,
     entries: &[LaneEntry; LANES],
-    corners: Option<&CutTriangles<T>>,
+    cut_triangles: Option<&CutTriangles<T>>,
     visitor: &mut V,
 ) {
     let count = lanes.len;
     lanes.sum_batch();
-    visitor.submerged_batch(lanes, entries, count, corners);
+    visitor.submerged_batch(lanes, entries, count, cut_triangles);
 }
 
 /// Sums one waterline segment and stores it.

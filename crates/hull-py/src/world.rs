@@ -249,7 +249,7 @@ impl World {
         let (linear_damping, angular_damping) =
             (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
 
-        // Before anything is inserted, so that a mesh f32 cannot hold leaves no body behind.
+        // Before anything is inserted: a mesh that is invalid in f32 then leaves no body behind.
         let mesh32 = hull.single_precision()?;
         let mut this = slf.borrow_mut();
         let q = rotation.quaternion();
