@@ -19,7 +19,7 @@
 //! | term | formula | source |
 //! | --- | --- | --- |
 //! | [`Damping`] | `F = −r (C_L1 + C_L2 ‖v_rel‖) v_rel`, `τ = −r (C_R1 + C_R2 ‖ω‖) ω`, `r` = wetted / hull area | the seed paper's stabiliser, Kerner |
-//! | [`ViscousResistance`] | `Fᵢ = −½ ρ C_F Aᵢ ‖vᵢ‖² t̂ᵢ`, `t̂ᵢ` the direction of `vᵢ − (vᵢ·n)n`; `C_F = 0.075/(log₁₀ Rn − 2)²`, `Rn = ‖v_rel‖ L / ν` | ITTC 1957, Kerner |
+//! | [`ViscousResistance`] | `Fᵢ = −½ ρ C_F Aᵢ ‖vᵢ‖² t̂ᵢ`, `t̂ᵢ` the direction of `vᵢ − (vᵢ·n)n`; `C_F = 0.075/(log₁₀ Rn − 2)²`, `Rn = ‖v_rel‖ L / ν`, `L` the wetted surface's extent along `v_rel` | ITTC 1957, Kerner |
 //! | [`PressureDrag`] | faces moving into the water (`cos θᵢ = v̂ᵢ·n > 0`): `Fᵢ = −(C_PD1 s + C_PD2 s²) Aᵢ (cos θᵢ)^f_P n`, `s = ‖vᵢ‖/v_r` | Kerner |
 //! | [`Suction`] | faces moving away (`cos θᵢ < 0`): `Fᵢ = +(C_SD1 s + C_SD2 s²) Aᵢ ‖cos θᵢ‖^f_S n` | Kerner |
 //! | [`Slamming`] | per hull triangle entering the water: `F = −clamp(Γ/Γ_max, 0, 1)^p cos θ · F_stop · v̂` | Kerner, units fixed |
@@ -85,6 +85,12 @@ impl<T: Real> Damping<T> {
 }
 
 /// Skin friction on the wetted surface (ITTC 1957 friction line).
+///
+/// The Reynolds length `L` is the extent of the wetted surface along the relative flow at
+/// the centre of mass: the largest minus the smallest `d · x` over the submerged pieces'
+/// corners, `d = v_rel / ‖v_rel‖`. For a usual hull, whose widest section is at the
+/// waterline, that is the waterline length along the motion (the sources' `L_WL`); unlike
+/// it, it stays defined, and continuous, as a body goes fully under water.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViscousResistance<T> {
     /// Kinematic viscosity `ν`, m²/s (1.05e-6: sea water near 15 °C; 1.14e-6 fresh).
