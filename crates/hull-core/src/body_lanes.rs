@@ -453,7 +453,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             let (hc, r, margin) = box_heights(&block.bounds, &floor.k, floor.h0);
             if hc - r > margin + floor.slack {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, valid, offset, visitor);
+                    visitor.dry_lanes(block, offset, valid);
                 }
                 continue;
             }
@@ -469,7 +469,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             }
             if hc - r > margin {
                 if V::VISITS_DRY {
-                    hand_over_dry(block, valid, offset, visitor);
+                    visitor.dry_lanes(block, offset, valid);
                 }
                 continue;
             }
@@ -495,7 +495,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
                 }
                 if wet.iter().fold(0, |a, &w| a | w) == 0 {
                     if V::VISITS_DRY {
-                        hand_over_dry(block, valid, offset, visitor);
+                        visitor.dry_lanes(block, offset, valid);
                     }
                     continue;
                 }
@@ -511,7 +511,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>>(
             hand_over_whole(block, &masks.whole, offset, visitor);
         }
         if V::VISITS_DRY {
-            hand_over_dry(block, &masks.dry, offset, visitor);
+            visitor.dry_lanes(block, offset, &masks.dry);
         }
         if crossed.iter().fold(0, |a, &c| a | c) == 0 {
             continue;
@@ -588,17 +588,6 @@ fn hand_over_whole<T: Real, V: PassVisitor<T>>(
     if whole.iter().fold(T::zero(), |a, &m| a + m) > T::zero() {
         visitor.whole_lanes(block, offset, whole);
     }
-}
-
-/// Hands the block's lanes with `dry[l] = 1` (zero elsewhere) to the visitor.
-#[inline(always)]
-fn hand_over_dry<T: Real, V: PassVisitor<T>>(
-    block: &TriangleBlock<T>,
-    dry: &[T; LANES],
-    offset: &Vector3<T>,
-    visitor: &mut V,
-) {
-    visitor.dry_lanes(&block.triangles, &block.area_vectors, &block.corners, offset, dry);
 }
 
 /// Which lanes of a block are submerged whole and which are dry (one, zero elsewhere),

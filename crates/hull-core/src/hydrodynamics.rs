@@ -679,9 +679,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             WaterVelocity::PerVertex(velocities) => {
                 for (l, entry) in entries.iter().enumerate().take(count) {
-                    if entry.kind == LaneKind::Empty {
-                        continue;
-                    }
                     let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
                     let corners = match cut_triangles {
                         Some(carried) => carried[l].corners,
@@ -1023,26 +1020,19 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
     }
 
     /// [`Self::dry_triangle`] for the lanes of a body-frame block where `dry[l]` is one
-    /// (zero elsewhere), from their doubled area vectors `c` and corners relative to the
-    /// blocks' origin, `offset` from G to that origin.
+    /// (zero elsewhere), from their stored doubled area vectors `c` and corners (relative to
+    /// the blocks' origin, `offset` from G to that origin).
     #[inline(always)]
-    pub(crate) fn dry_lanes(
-        &mut self,
-        triangles: &[u32; LANES],
-        area_vectors: &[[T; LANES]; 4],
-        corners: &[[T; LANES]; 9],
-        offset: &Vector3<T>,
-        dry: &[T; LANES],
-    ) {
+    pub(crate) fn dry_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, dry: &[T; LANES]) {
         if self.params.slamming.is_some() {
-            for (t, d) in triangles.iter().zip(dry) {
+            for (t, d) in block.triangles.iter().zip(dry) {
                 if *d != T::zero() {
                     self.previous_flux[*t as usize] = T::zero();
                 }
             }
         }
         let Some(wind) = &self.wind else { return };
-        let (weight, arm) = dry_air_lanes(area_vectors, corners, dry, &wind.direction);
+        let (weight, arm) = dry_air_lanes(&block.area_vectors, &block.corners, dry, &wind.direction);
         // Σ w (s/3 + offset) with s the corners' sum relative to the origin.
         self.air_weight += weight;
         self.air_arm += Vector3::from(arm) + offset * weight;

@@ -299,8 +299,8 @@ fn first_non_finite_elevation<T: Real>(finite: bool, heights: &[T]) -> Result<()
 
 /// What the single pass over the hull triangles hands its pieces and dry triangles to.
 ///
-/// The hydrostatic-only path uses `()`, whose empty methods compile away, so switching the
-/// hydrodynamic terms off costs nothing in the loop.
+/// The hydrostatic-only path uses `()`, which keeps the methods' empty defaults: they
+/// compile away, so switching the hydrodynamic terms off costs nothing in the loop.
 pub(crate) trait PassVisitor<T: Real> {
     /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
     const VISITS_DRY: bool;
@@ -308,57 +308,31 @@ pub(crate) trait PassVisitor<T: Real> {
     const SUMS_PIECES: bool;
     /// A batch of `count` submerged pieces, just summed, with their hull triangles (corners
     /// and area vectors) where the pass has them (see [`HydrodynamicPass::submerged_batch`]).
+    #[inline(always)]
     fn submerged_batch(
         &mut self,
-        lanes: &SubmergedLanes<T>,
-        entries: &[LaneEntry; LANES],
-        count: usize,
-        cut_triangles: Option<&CutTriangles<T>>,
-    );
+        _lanes: &SubmergedLanes<T>,
+        _entries: &[LaneEntry; LANES],
+        _count: usize,
+        _cut_triangles: Option<&CutTriangles<T>>,
+    ) {
+    }
     /// A triangle with every vertex at or above the surface.
-    fn dry_triangle(&mut self, t: usize, indices: [usize; 3]);
-    /// The lanes of a body-frame block with `dry[l] = 1` (mesh indices `triangles`), from
-    /// their doubled area vectors and corners (relative to the blocks' origin, `offset`
-    /// from G).
-    fn dry_lanes(
-        &mut self,
-        triangles: &[u32; LANES],
-        area_vectors: &[[T; LANES]; 4],
-        corners: &[[T; LANES]; 9],
-        offset: &Vector3<T>,
-        dry: &[T; LANES],
-    );
+    #[inline(always)]
+    fn dry_triangle(&mut self, _t: usize, _indices: [usize; 3]) {}
+    /// The lanes of a body-frame block with `dry[l] = 1`, `offset` from G to the blocks'
+    /// origin (see [`HydrodynamicPass::dry_lanes`]).
+    #[inline(always)]
+    fn dry_lanes(&mut self, _block: &TriangleBlock<T>, _offset: &Vector3<T>, _dry: &[T; LANES]) {}
     /// The triangles of a body-frame block submerged whole, `whole[l] = 1` (see
     /// [`HydrodynamicPass::whole_lanes`]).
-    fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]);
+    #[inline(always)]
+    fn whole_lanes(&mut self, _block: &TriangleBlock<T>, _offset: &Vector3<T>, _whole: &[T; LANES]) {}
 }
 
 impl<T: Real> PassVisitor<T> for () {
     const VISITS_DRY: bool = false;
     const SUMS_PIECES: bool = false;
-    #[inline(always)]
-    fn submerged_batch(
-        &mut self,
-        _: &SubmergedLanes<T>,
-        _: &[LaneEntry; LANES],
-        _: usize,
-        _: Option<&CutTriangles<T>>,
-    ) {
-    }
-    #[inline(always)]
-    fn dry_triangle(&mut self, _: usize, _: [usize; 3]) {}
-    #[inline(always)]
-    fn dry_lanes(
-        &mut self,
-        _: &[u32; LANES],
-        _: &[[T; LANES]; 4],
-        _: &[[T; LANES]; 9],
-        _: &Vector3<T>,
-        _: &[T; LANES],
-    ) {
-    }
-    #[inline(always)]
-    fn whole_lanes(&mut self, _: &TriangleBlock<T>, _: &Vector3<T>, _: &[T; LANES]) {}
 }
 
 impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
@@ -380,15 +354,8 @@ impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
         HydrodynamicPass::dry_triangle(self, t, indices);
     }
     #[inline(always)]
-    fn dry_lanes(
-        &mut self,
-        triangles: &[u32; LANES],
-        area_vectors: &[[T; LANES]; 4],
-        corners: &[[T; LANES]; 9],
-        offset: &Vector3<T>,
-        dry: &[T; LANES],
-    ) {
-        HydrodynamicPass::dry_lanes(self, triangles, area_vectors, corners, offset, dry);
+    fn dry_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, dry: &[T; LANES]) {
+        HydrodynamicPass::dry_lanes(self, block, offset, dry);
     }
     #[inline(always)]
     fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]) {
