@@ -1,7 +1,9 @@
 //! Side by side, same hull and pose, same run: our step against what a user would write
 //! without this library.
 //!
-//! - `ours`: `compute_hydrostatics`, flat water.
+//! - `ours`: the step (`Scratch::compute`), flat water; `ours_pieces` the same keeping its
+//!   pieces (`Scratch::compute_with_pieces`), `ours_pieces_read` that and every piece read
+//!   back in the world orientation.
 //! - `parry`: split a parry `TriMesh` by the water plane (parry caps the cut) and take the
 //!   submerged piece's mass properties (volume, centre): buoyancy `ρ g V` through `B`.
 //! - `naive`: the sources' straightforward per-triangle loop: each triangle's corners
@@ -15,8 +17,8 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hull_core::nalgebra::{Isometry3, Point3, Vector3};
 use hull_core::water::{FlatWater, WaterSurface};
-use hull_core::{Fluid, OwnedHull, Scratch};
-use hull_validation::workload::{heeled_pose, icosphere};
+use hull_core::{Fluid, OwnedHull, Scratch, StepInput};
+use hull_validation::workload::{heeled_pose, icosphere, wigley_heeled, wigley_hull};
 use parry3d::query::SplitResult;
 use parry3d::shape::{Shape, TriMesh, TriMeshFlags};
 use rapier3d::math::{Pose, Vector};
@@ -101,14 +103,18 @@ fn compare(c: &mut Criterion) {
     let rho_g = fluid.specific_weight();
     let water = FlatWater::new(0.0f32);
     let mut group = c.benchmark_group("compare/flat");
-    for subdivisions in [3, 5] {
-        let hull = icosphere::<f32>(subdivisions);
+    let workloads = [
+        ("sphere", icosphere::<f32>(3), heeled_pose::<f32>()),
+        ("sphere", icosphere::<f32>(5), heeled_pose::<f32>()),
+        ("wigley_30deg", wigley_hull::<f32>(), wigley_heeled::<f32>()),
+    ];
+    for (name, hull, body) in &workloads {
         let view = hull.as_hull();
         let n = view.triangles().len();
-        let body = heeled_pose::<f32>();
         let iso = body.position;
+        let input = StepInput::new(*body, &water).fluid(fluid);
         let mut scratch = Scratch::new(&view);
-        let ours = scratch.compute_hydrostatics(&view, &body, &water, 0.0, &fluid).unwrap();
+        let ours = scratch.compute(&view, &input).unwrap();
         let vertices: Vec<Vector> = hull.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
         let mesh = TriMesh::with_flags(vertices, hull.triangles().to_vec(), TriMeshFlags::ORIENTED).unwrap();
         let q = iso.rotation.quaternion();
@@ -119,27 +125,33 @@ fn compare(c: &mut Criterion) {
         let (parry_force, _) = parry_buoyancy(&mesh, &parry_pose, rho_g);
         assert!(
             (parry_force.y - ours.force.y).abs() < 1e-4 * ours.force.y,
-            "parry {} vs ours {}",
+            "{name}: parry {} vs ours {}",
             parry_force.y,
             ours.force.y
         );
-        let (naive_force, _) = naive_step(&hull, &iso, &water, rho_g);
+        let (naive_force, _) = naive_step(hull, &iso, &water, rho_g);
         assert!(
             (naive_force.y - ours.force.y).abs() < 1e-4 * ours.force.y,
-            "naive {} vs ours {}",
+            "{name}: naive {} vs ours {}",
             naive_force.y,
             ours.force.y
         );
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_with_input(BenchmarkId::new("ours", n), &n, |b, _| {
-            b.iter(|| black_box(scratch.compute_hydrostatics(&view, black_box(&body), &water, 0.0, &fluid).unwrap()))
+        let id = |what: &str| BenchmarkId::new(format!("{name}/{what}"), n);
+        group.bench_function(id("ours"), |b| b.iter(|| black_box(scratch.compute(&view, black_box(&input)).unwrap())));
+        group.bench_function(id("ours_pieces"), |b| {
+            b.iter(|| black_box(scratch.compute_with_pieces(&view, black_box(&input)).unwrap()))
         });
-        group.bench_with_input(BenchmarkId::new("parry", n), &n, |b, _| {
+        group.bench_function(id("ours_pieces_read"), |b| {
+            b.iter(|| {
+                scratch.compute_with_pieces(&view, black_box(&input)).unwrap();
+                black_box(scratch.submerged(&view).unwrap().iter().fold(0.0f32, |a, p| a + p.area()))
+            })
+        });
+        group.bench_function(id("parry"), |b| {
             b.iter(|| black_box(parry_buoyancy(&mesh, black_box(&parry_pose), rho_g)))
         });
-        group.bench_with_input(BenchmarkId::new("naive", n), &n, |b, _| {
-            b.iter(|| black_box(naive_step(&hull, black_box(&iso), &water, rho_g)))
-        });
+        group.bench_function(id("naive"), |b| b.iter(|| black_box(naive_step(hull, black_box(&iso), &water, rho_g))));
     }
     group.finish();
 }

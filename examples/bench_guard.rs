@@ -1,20 +1,23 @@
-//! The workload of the instruction-count guard (`scripts/bench-guard`): the hot loop alone,
-//! so that callgrind's count per triangle is stable on noisy machines.
+//! The workload of the instruction-count guard (`scripts/bench-guard`): the step alone, so
+//! that callgrind's count per triangle is stable on noisy machines.
 //!
-//! The hull, pose and motion are `hull_validation::workload`'s, as in `benches/step.rs`.
-//! Runs `compute_hydrostatics` (with `all`, `compute_forces` with every term on; with
-//! `heightfield`, the hydrostatics in a 65 × 65 height-field grid; with `no_pieces` and
-//! `no_pieces_heightfield`, `compute_hydrostatics_without_pieces` in either water; with
-//! `all_no_pieces`, `compute_forces_without_pieces` with every term on) on a heeled,
-//! half-submerged icosphere of 20 480 triangles in flat water, `ITERATIONS` times
-//! after one warm-up call; with `fleet`, `FloatingBodySet::update_world` on the 100 Wigley
-//! boats of `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces
-//! kept).
+//! The hull, pose and motion are `hull_validation::workload`'s, as in `benches/step.rs`: a
+//! heeled, half-submerged icosphere of 20 480 triangles, `ITERATIONS` calls after one
+//! warm-up. Modes, each the step as `Scratch` runs it:
+//!
+//! - `no_pieces`, `no_pieces_heightfield`, `all_no_pieces`: `Scratch::compute` (no pieces)
+//!   in flat water, in the benches' height field, and with every hydrodynamic term on;
+//! - `hydrostatics`, `heightfield`, `all`: the same three keeping the pieces
+//!   (`Scratch::compute_with_pieces`);
+//! - `read`: `hydrostatics`, then every piece read back (only the reading is counted);
+//! - `fleet`: `FloatingBodySet::update_world` on the 100 Wigley boats of
+//!   `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces).
+//!
 //! `scripts/bench-guard` counts only the instructions inside the `guarded_*` functions
 //! (`--toggle-collect`) and divides by the calls × triangles this prints.
 
 use hull_core::water::{FlatWater, HeightField};
-use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, WaterForces};
+use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, StepInput, WaterForces};
 use hull_rapier::FloatingBodySet;
 use hull_validation::workload::{
     FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
@@ -34,7 +37,7 @@ fn guarded_hydrostatics(
     w: &FlatWater<f32>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics(h, p, w, 0.0, f).unwrap()
+    s.compute_with_pieces(h, &StepInput::new(*p, w).fluid(*f)).unwrap()
 }
 
 /// The measured call in height-field water (the seed's WaterController grid).
@@ -46,10 +49,10 @@ fn guarded_height_field(
     w: &HeightField<f32, Vec<f32>>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics(h, p, w, 0.0, f).unwrap()
+    s.compute_with_pieces(h, &StepInput::new(*p, w).fluid(*f)).unwrap()
 }
 
-/// The measured call without the submerged triangles (`compute_hydrostatics_without_pieces`).
+/// The measured call without the pieces (`Scratch::compute`).
 #[inline(never)]
 fn guarded_no_pieces(
     s: &mut Scratch<f32>,
@@ -58,7 +61,7 @@ fn guarded_no_pieces(
     w: &FlatWater<f32>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics_without_pieces(h, p, w, 0.0, f).unwrap()
+    s.compute(h, &StepInput::new(*p, w).fluid(*f)).unwrap()
 }
 
 /// The call without pieces in height-field water.
@@ -70,7 +73,7 @@ fn guarded_no_pieces_height_field(
     w: &HeightField<f32, Vec<f32>>,
     f: &Fluid<f32>,
 ) -> WaterForces<f32> {
-    s.compute_hydrostatics_without_pieces(h, p, w, 0.0, f).unwrap()
+    s.compute(h, &StepInput::new(*p, w).fluid(*f)).unwrap()
 }
 
 /// The measured call with every hydrodynamic term on, without pieces.
@@ -84,7 +87,7 @@ fn guarded_all_no_pieces(
     f: &Fluid<f32>,
     params: &HydrodynamicParams<f32>,
 ) -> WaterForces<f32> {
-    s.compute_forces_without_pieces(h, p, m, w, 0.0, 1.0 / 60.0, f, params).unwrap()
+    s.compute(h, &StepInput::new(*p, w).dt(1.0 / 60.0).motion(*m).fluid(*f).params(*params)).unwrap()
 }
 
 /// The measured call with every hydrodynamic term on.
@@ -98,7 +101,13 @@ fn guarded_forces(
     f: &Fluid<f32>,
     params: &HydrodynamicParams<f32>,
 ) -> WaterForces<f32> {
-    s.compute_forces(h, p, m, w, 0.0, 1.0 / 60.0, f, params).unwrap()
+    s.compute_with_pieces(h, &StepInput::new(*p, w).dt(1.0 / 60.0).motion(*m).fluid(*f).params(*params)).unwrap()
+}
+
+/// Every piece of the last step kept, read back in the world orientation.
+#[inline(never)]
+fn guarded_read(s: &Scratch<f32>, h: &Hull<'_, f32>) -> f32 {
+    s.submerged(h).unwrap().iter().fold(0.0, |a, p| a + p.depths[0] + p.points[2].x)
 }
 
 /// The fleet's water forces for one frame.
@@ -136,6 +145,11 @@ fn main() {
                 guarded_all_no_pieces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params)
             }
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),
+            "read" => {
+                let out = guarded_hydrostatics(&mut scratch, &view, black_box(&pose), &water, &fluid);
+                black_box(guarded_read(&scratch, &view));
+                out
+            }
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),
             "no_pieces_heightfield" => {

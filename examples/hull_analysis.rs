@@ -9,7 +9,9 @@
 use hull_core::hydrodynamics::friction_coefficient;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{FlatWater, SeaState, WaterSurface};
-use hull_core::{BodyMotion, BodyPose, Displacement, Fluid, HydrodynamicParams, OwnedHull, Scratch, shapes};
+use hull_core::{
+    BodyMotion, BodyPose, Displacement, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput, shapes,
+};
 
 const DT: f64 = 0.02;
 
@@ -36,17 +38,21 @@ fn resistance() {
     let pose = BodyPose::new(Isometry3::translation(0.0, y0, 0.0), boat.center_of_mass);
     for speed in [0.5, 1.0, 2.0, 4.0, 6.0, 8.0] {
         let motion = BodyMotion { linear_velocity: Vector3::new(speed, 0.0, 0.0), ..BodyMotion::at_rest(boat.mass) };
-        let out =
-            scratch.compute_forces(&hull, &pose, &motion, &FlatWater::new(0.0), 0.0, DT, &fluid, &params).unwrap();
+        let out = scratch
+            .compute_with_pieces(
+                &hull,
+                &StepInput::new(pose, &FlatWater::new(0.0)).dt(DT).motion(motion).fluid(fluid).params(params),
+            )
+            .unwrap();
         let rn = speed * 10.0 / viscous.kinematic_viscosity;
         let b = out.breakdown;
-        let drag = b.viscous.force.x + b.pressure_drag.force.x + b.suction.force.x;
+        let drag = b[ForceKind::Viscous].force.x + b[ForceKind::PressureDrag].force.x + b[ForceKind::Suction].force.x;
         println!(
             "   {speed:>5.1} m/s  {rn:>9.2e}  {:>8.5}  {:>10.1}  {:>13.1}  {:>10.1}  {:>10.1}",
             friction_coefficient(rn, viscous.min_reynolds),
-            -b.viscous.force.x,
-            -b.pressure_drag.force.x,
-            -b.suction.force.x,
+            -b[ForceKind::Viscous].force.x,
+            -b[ForceKind::PressureDrag].force.x,
+            -b[ForceKind::Suction].force.x,
             -drag
         );
     }
@@ -73,7 +79,7 @@ fn equilibrium(boat: &Boat, scratch: &mut Scratch<f64>, heel: f64, fluid: &Fluid
     let rotation = UnitQuaternion::from_euler_angles(heel, 0.0, 0.0);
     let mut at = |y: f64| {
         let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(0.0, y, 0.0), rotation), boat.center_of_mass);
-        scratch.compute_hydrostatics(&hull, &pose, &FlatWater::new(0.0), 0.0, fluid).unwrap()
+        scratch.compute_with_pieces(&hull, &StepInput::new(pose, &FlatWater::new(0.0)).fluid(*fluid)).unwrap()
     };
     let weight = boat.mass * fluid.gravity;
     let (mut lo, mut hi) = (-2.0, 2.0); // origin height: deep (lift > weight) to high (lift < weight)
@@ -102,7 +108,7 @@ fn righting_arm() {
     for heel_deg in [0.0f64, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0, 75.0] {
         let (y, torque) = equilibrium(&boat, &mut scratch, heel_deg.to_radians(), &fluid);
         let gz = -torque.x / (boat.mass * fluid.gravity);
-        let volume = Displacement::from_submerged(scratch.submerged()).volume;
+        let volume = Displacement::from_submerged(scratch.submerged(&hull).unwrap()).volume;
         println!("   {heel_deg:>8.0}  {:>10.4}  {:>10.4}  {volume:>12.4}", gz + 0.0, -y + 0.0);
     }
     println!();
@@ -125,7 +131,7 @@ fn boat_in_waves() {
     let pose = BodyPose::new(Isometry3::translation(0.0, y0, 0.0), boat.center_of_mass);
     for k in 0..=16 {
         let t = k as f64 * 0.5;
-        let out = scratch.compute_hydrostatics(&hull, &pose, &sea, t, &fluid).unwrap();
+        let out = scratch.compute_with_pieces(&hull, &StepInput::new(pose, &sea).time(t).fluid(fluid)).unwrap();
         let eta = sea.elevation(0.0, 0.0, t).unwrap();
         println!(
             "   {t:>6.1}  {eta:>9.3}  {:>12.3}  {:>12.2}  {:>11.2}  {:>11.2}  {:>10.2}",

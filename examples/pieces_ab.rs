@@ -1,16 +1,17 @@
-//! The steps with and without pieces, timed in alternation in one process: the ratio of
-//! their costs stays meaningful on a shared machine whose speed drifts between criterion's
-//! groups (BENCHMARKS.md, "The steps without pieces").
+//! The step without pieces, with them, and with them read back, timed in alternation in one
+//! process, so that their ratios stay meaningful on a shared machine whose speed drifts
+//! between criterion's groups (BENCHMARKS.md).
 //!
-//! `cargo run --release --example pieces_ab` prints, per workload, the median over rounds
-//! of each step's time (ns per hull triangle; for the fleets of 100 boats, per triangle of
-//! all of them, through `FloatingBodySet::update_world`) and the median of the per-round
-//! ratios.
+//! `cargo run --release --example pieces_ab` prints, per workload, the median over rounds of
+//! each variant's time (ns per hull triangle; for the fleets of 100 boats, per triangle of
+//! all of them, through `FloatingBodySet::update_world`) and the medians of the per-round
+//! ratios to the step without pieces.
 
 use hull_core::water::{FlatWater, WaterSurface};
-use hull_core::{Fluid, Hull, HydrodynamicParams, Scratch};
+use hull_core::{BodyPose, HydrodynamicParams, OwnedHull, Scratch, StepInput};
 use hull_validation::workload::{
-    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
+    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet, wigley_grid,
+    wigley_heeled, wigley_hull,
 };
 use std::hint::black_box;
 use std::time::Instant;
@@ -22,70 +23,73 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Times `a` and `b` alternately (`calls` each per round); prints ns per `elements`.
-fn ab(name: &str, elements: usize, calls: usize, mut a: impl FnMut(), mut b: impl FnMut()) {
-    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+/// Times the variants in turn (`calls` each per round); prints ns per `elements` and the
+/// ratios to the first.
+fn rounds(name: &str, elements: usize, calls: usize, variants: &mut [(&str, &mut dyn FnMut())]) {
+    let mut times = vec![Vec::new(); variants.len()];
+    let mut ratios = vec![Vec::new(); variants.len()];
     for _ in 0..ROUNDS {
-        let t0 = Instant::now();
-        (0..calls).for_each(|_| a());
-        let t1 = Instant::now();
-        (0..calls).for_each(|_| b());
-        let t2 = Instant::now();
-        let per = |d: std::time::Duration| d.as_secs_f64() * 1e9 / (calls * elements) as f64;
-        ta.push(per(t1 - t0));
-        tb.push(per(t2 - t1));
-        ratio.push((t1 - t0).as_secs_f64() / (t2 - t1).as_secs_f64());
+        let mut round = Vec::new();
+        for (_, f) in variants.iter_mut() {
+            let t0 = Instant::now();
+            (0..calls).for_each(|_| f());
+            round.push(t0.elapsed().as_secs_f64() * 1e9 / (calls * elements) as f64);
+        }
+        for (k, t) in round.iter().enumerate() {
+            times[k].push(*t);
+            ratios[k].push(t / round[0]);
+        }
     }
-    println!(
-        "{name:<34} with pieces {:>7.2} ns  without {:>7.2} ns  ratio {:.2}",
-        median(ta),
-        median(tb),
-        median(ratio)
+    let mut line = format!("{name:<40}");
+    for (k, (label, _)) in variants.iter().enumerate() {
+        let t = median(times[k].clone());
+        if k == 0 {
+            line += &format!(" {label} {t:>6.2} ns");
+        } else {
+            line += &format!("  {label} {t:>6.2} ns ({:.2}x)", median(ratios[k].clone()));
+        }
+    }
+    println!("{line}");
+}
+
+fn steps<W: WaterSurface<f32>>(name: &str, hull: &OwnedHull<f32>, pose: BodyPose<f32>, water: &W, every: bool) {
+    let view = hull.as_hull();
+    let n = view.triangles().len();
+    let calls = (2_000_000 / n).max(1) / if every { 3 } else { 1 };
+    let (motion, params) = every_force::<f32>();
+    let mut input = StepInput::new(pose, water).dt(1.0 / 60.0);
+    if every {
+        input = input.motion(motion).params(params);
+    }
+    let (mut a, mut b, mut c) = (Scratch::new(&view), Scratch::new(&view), Scratch::new(&view));
+    rounds(
+        &format!("{name}, {n}"),
+        n,
+        calls.max(1),
+        &mut [
+            ("without", &mut || _ = black_box(a.compute(&view, black_box(&input)))),
+            ("pieces", &mut || _ = black_box(b.compute_with_pieces(&view, black_box(&input)))),
+            ("pieces+read", &mut || {
+                c.compute_with_pieces(&view, black_box(&input)).unwrap();
+                black_box(c.submerged(&view).unwrap().iter().fold(0.0f32, |s, p| s + p.depths[0] + p.points[2].x));
+            }),
+        ],
     );
 }
 
-fn steps<W: WaterSurface<f32>>(name: &str, view: &Hull<'_, f32>, water: &W, every_force: bool, calls: usize) {
-    let (mut sa, mut sb) = (Scratch::new(view), Scratch::new(view));
-    let (pose, fluid) = (heeled_pose::<f32>(), Fluid::<f32>::sea_water());
-    let (motion, params) = self::every_force::<f32>();
-    let dt = 1.0 / 60.0;
-    let n = view.triangles().len();
-    if every_force {
-        ab(
-            name,
-            n,
-            calls,
-            || _ = black_box(sa.compute_forces(view, black_box(&pose), &motion, water, 0.0, dt, &fluid, &params)),
-            || {
-                let out =
-                    sb.compute_forces_without_pieces(view, black_box(&pose), &motion, water, 0.0, dt, &fluid, &params);
-                _ = black_box(out);
-            },
-        );
-    } else {
-        ab(
-            name,
-            n,
-            calls,
-            || _ = black_box(sa.compute_hydrostatics(view, black_box(&pose), water, 0.0, &fluid)),
-            || _ = black_box(sb.compute_hydrostatics_without_pieces(view, black_box(&pose), water, 0.0, &fluid)),
-        );
-    }
-}
-
 fn main() {
+    let flat = FlatWater::new(0.0f32);
+    let grid = bench_grid();
+    let wigley = wigley_hull::<f32>();
+    steps("wigley 30°, hydrostatics, flat", &wigley, wigley_heeled(), &flat, false);
+    steps("wigley 30°, hydrostatics, height field", &wigley, wigley_heeled(), &wigley_grid(), false);
+    steps("wigley 30°, every force, flat", &wigley, wigley_heeled(), &flat, true);
     for subdivisions in [3, 5] {
         let hull = icosphere::<f32>(subdivisions);
-        let view = hull.as_hull();
-        let n = view.triangles().len();
-        let calls = (2_000_000 / n).max(1);
-        let flat = FlatWater::new(0.0f32);
-        steps(&format!("hydrostatics, flat, {n}"), &view, &flat, false, calls);
-        steps(&format!("every force, flat, {n}"), &view, &flat, true, calls / 3);
-        let grid = bench_grid();
-        steps(&format!("hydrostatics, height field, {n}"), &view, &grid, false, calls);
+        steps("sphere, hydrostatics, flat", &hull, heeled_pose(), &flat, false);
+        steps("sphere, hydrostatics, height field", &hull, heeled_pose(), &grid, false);
+        steps("sphere, every force, flat", &hull, heeled_pose(), &flat, true);
     }
-    let water = FlatWater::new(0.0f32);
     for (name, damping_only, hull) in [
         ("100 boats, every force", false, FleetHull::Shared),
         ("100 boats, hydrostatics + damping", true, FleetHull::Shared),
@@ -93,9 +97,17 @@ fn main() {
     ] {
         // The `bodies_still_water` fleets of `benches/bodies.rs`.
         let terms = if damping_only { HydrodynamicParams::none() } else { HydrodynamicParams::default() };
-        let (mut wa, mut fa) = wigley_fleet(100, hull, true, terms);
-        let (mut wb, mut fb) = wigley_fleet(100, hull, false, terms);
+        let (mut wa, mut fa) = wigley_fleet(100, hull, false, terms);
+        let (mut wb, mut fb) = wigley_fleet(100, hull, true, terms);
         let triangles = fleet_triangles(&fa);
-        ab(name, triangles, 20, || fa.update_world(&mut wa, &water), || fb.update_world(&mut wb, &water));
+        rounds(
+            name,
+            triangles,
+            20,
+            &mut [
+                ("without", &mut || fa.update_world(&mut wa, &flat)),
+                ("pieces", &mut || fb.update_world(&mut wb, &flat)),
+            ],
+        );
     }
 }

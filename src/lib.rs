@@ -8,11 +8,19 @@
 //!   flat water level, by Sutherland–Hodgman clipping of each triangle and a signed
 //!   tetrahedron decomposition from an apex on the water plane. It shares no code with the
 //!   solver's cutting or pressure integration.
+//! - [`reference_step`]: the hydrostatic force and torque, wetted area and waterline length
+//!   of a hull in any water, the plain way: every vertex transformed and queried on its own,
+//!   every triangle clipped where the linear interpolation of its corner heights is zero
+//!   (Sutherland–Hodgman, fanned), and the linear pressure integrated over each fan
+//!   triangle with the textbook centre of pressure. It shares no code with the solver's
+//!   blocks, lanes, cut or sums.
 //! - [`Rng`]: a tiny seeded generator for reproducible random poses.
 //! - [`workload`]: the hot loop's benchmark workload, shared by the benches and the
 //!   instruction-count guard.
 
 use hull_core::nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use hull_core::water::WaterSurface;
+use hull_core::{BodyPose, Hull};
 
 pub mod workload;
 
@@ -55,6 +63,96 @@ fn clip_below(corners: [Point3<f64>; 3], level: f64) -> Vec<Point3<f64>> {
         if p_in != q_in {
             let s = (level - p.y) / (q.y - p.y);
             out.push(p + (q - p) * s);
+        }
+    }
+    out
+}
+
+/// What [`reference_step`] computes: world frame, torque about the centre of mass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferenceStep {
+    /// Hydrostatic force, N.
+    pub force: Vector3<f64>,
+    /// Hydrostatic torque about the centre of mass, N·m.
+    pub torque: Vector3<f64>,
+    /// Wetted area, m².
+    pub wetted_area: f64,
+    /// Waterline length, m.
+    pub waterline_length: f64,
+    /// Whether any triangle crosses the surface.
+    pub crosses: bool,
+}
+
+/// The hydrostatics of `hull` at `pose` in `water` at `time`, computed the plain way (see
+/// the crate docs), in `f64`: `ρ g` is `specific_weight` (N/m³).
+///
+/// Per fan triangle with corners `xᵢ` (relative to G) at depths `dᵢ ≥ 0` (linear over it):
+/// `F = −ρ g A (Σd / 3) n` at the centre of pressure `c_p = (Σd Σx + Σ dᵢ xᵢ) / (4 Σd)`,
+/// from `∫ λᵢ λⱼ dA = A (1 + δᵢⱼ) / 12`.
+pub fn reference_step<W: WaterSurface<f64> + ?Sized>(
+    hull: &Hull<'_, f64>,
+    pose: &BodyPose<f64>,
+    water: &W,
+    time: f64,
+    specific_weight: f64,
+) -> ReferenceStep {
+    let g = pose.center_of_mass_ws();
+    let corners: Vec<(Vector3<f64>, f64)> = hull
+        .vertices()
+        .iter()
+        .map(|v| {
+            // Relative to G in the body frame first, so that a mesh modelled far from its own
+            // origin keeps its precision here too.
+            let r = pose.position.rotation * (v - pose.center_of_mass);
+            let p = g + r;
+            let eta = water.elevation(p.x, p.z, time).expect("the water answers at every vertex");
+            (r, (g.y - eta) + r.y)
+        })
+        .collect();
+    let mut out = ReferenceStep {
+        force: Vector3::zeros(),
+        torque: Vector3::zeros(),
+        wetted_area: 0.0,
+        waterline_length: 0.0,
+        crosses: false,
+    };
+    for tri in hull.triangles() {
+        let c = tri.map(|i| corners[i as usize]);
+        // Clip to h < 0, keeping each corner's depth −h (zero at the cut points).
+        let mut polygon: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(4);
+        let mut cuts = Vec::with_capacity(2);
+        for k in 0..3 {
+            let ((p, hp), (q, hq)) = (c[k], c[(k + 1) % 3]);
+            if hp < 0.0 {
+                polygon.push((p, -hp));
+            }
+            if (hp < 0.0) != (hq < 0.0) {
+                let s = hp / (hp - hq);
+                let x = p + (q - p) * s;
+                polygon.push((x, 0.0));
+                cuts.push(x);
+            }
+        }
+        if cuts.len() == 2 {
+            out.waterline_length += (cuts[1] - cuts[0]).norm();
+            out.crosses = true;
+        }
+        for k in 1..polygon.len().saturating_sub(1) {
+            let [(a, da), (b, db), (q, dq)] = [polygon[0], polygon[k], polygon[k + 1]];
+            let doubled = (b - a).cross(&(q - a));
+            let area = 0.5 * doubled.norm();
+            if area == 0.0 {
+                continue;
+            }
+            let n = doubled / (2.0 * area);
+            let sum_d = da + db + dq;
+            let f = n * (-specific_weight * area * sum_d / 3.0);
+            out.wetted_area += area;
+            out.force += f;
+            if sum_d > 0.0 {
+                let cp = ((a + b + q) * sum_d + a * da + b * db + q * dq) / (4.0 * sum_d);
+                out.torque += cp.cross(&f);
+            }
         }
     }
     out

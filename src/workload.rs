@@ -35,6 +35,14 @@ pub fn bench_grid() -> HeightField<f32, Vec<f32>> {
     grid
 }
 
+/// [`bench_grid`]'s spacing and waves on a 129 × 65 grid centred on [`wigley_heeled`]'s
+/// body: 12.8 m × 6.4 m, enough for the 10 m hull.
+pub fn wigley_grid() -> HeightField<f32, Vec<f32>> {
+    let mut grid = HeightField::allocate(129, 65, [0.0f32, 0.0], 0.1, 0.0).expect("a 129 × 65 grid");
+    grid.follow(1.0, -2.0, &bench_waves(8), 0.0).expect("the grid samples finite waves");
+    grid
+}
+
 /// The heeled, half-submerged pose: at (3, 0.1, −2) m, Euler angles (0.5, 0.3, 0.2) rad,
 /// centre of mass at the body origin.
 pub fn heeled_pose<T: Real>() -> BodyPose<T> {
@@ -42,6 +50,26 @@ pub fn heeled_pose<T: Real>() -> BodyPose<T> {
         Isometry3::from_parts(
             Translation3::new(T::lit(3.0), T::lit(0.1), T::lit(-2.0)),
             UnitQuaternion::from_euler_angles(T::lit(0.5), T::lit(0.3), T::lit(0.2)),
+        ),
+        Point3::origin(),
+    )
+}
+
+/// The Wigley hull of the pieces comparison: 10 m long, 1.2 m beam, 0.6 m draft and
+/// freeboard, 9 478 triangles, in `T`.
+pub fn wigley_hull<T: Real>() -> OwnedHull<T> {
+    let hull = shapes::wigley(10.0f64, 1.2, 0.6, 0.6, 60, 26).expect("a Wigley hull is valid");
+    OwnedHull::new(hull.vertices().iter().map(|p| p.map(T::lit)).collect(), hull.triangles().to_vec())
+        .expect("a Wigley hull rounded to f32 is still a valid hull")
+}
+
+/// [`wigley_hull`] heeled 30° about its length (x), its design waterline at the surface
+/// (y = 0), centre of mass at the body origin: about half the deck and one side cut.
+pub fn wigley_heeled<T: Real>() -> BodyPose<T> {
+    BodyPose::new(
+        Isometry3::from_parts(
+            Translation3::new(T::lit(1.0), T::zero(), T::lit(-2.0)),
+            UnitQuaternion::from_euler_angles(T::lit(30f64.to_radians()), T::zero(), T::zero()),
         ),
         Point3::origin(),
     )
@@ -87,7 +115,7 @@ pub enum FleetHull {
 }
 
 /// `boats` Wigley hulls of 998 triangles (8 × 1.3 × 0.5 m, 20 × 8 panels: the targets'
-/// "1k triangles"; until the seventh session 30 × 8, 1 498) at rest on a grid
+/// "1k triangles") at rest on a grid
 /// at y = 0, each with `terms` plus damping with a 2 s decay, and `keep_pieces` set.
 pub fn wigley_fleet(
     boats: usize,

@@ -6,7 +6,7 @@
 
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::FlatWater;
-use hull_core::{BodyPose, Displacement, Fluid, OwnedHull, Scratch, shapes};
+use hull_core::{BodyPose, Displacement, Fluid, OwnedHull, Scratch, StepInput, shapes};
 use hull_validation::{Rng, reference_submerged, rel};
 
 fn catamaran() -> OwnedHull<f64> {
@@ -32,7 +32,7 @@ fn check_pose(name: &str, hull: &OwnedHull<f64>, position: Isometry3<f64>, com: 
     let fluid = Fluid::sea_water();
     let mut scratch = Scratch::new(&view);
     let pose = BodyPose::new(position, com);
-    let out = scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(level), 0.0, &fluid).unwrap();
+    let out = scratch.compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(level)).fluid(fluid)).unwrap();
     let world: Vec<_> = view.vertices().iter().map(|v| position * v).collect();
     let (v_sub, b) = reference_submerged(&world, view.triangles(), level);
     let rho_g = fluid.specific_weight();
@@ -49,7 +49,7 @@ fn check_pose(name: &str, hull: &OwnedHull<f64>, position: Isometry3<f64>, com: 
         expected_torque
     );
     // The displaced volume and centre of buoyancy that follow from the pieces.
-    let displacement = Displacement::from_submerged(scratch.submerged());
+    let displacement = Displacement::from_submerged(scratch.submerged(&view).unwrap());
     assert!((displacement.volume - v_sub).abs() <= 1e-5 * view.properties().volume, "{name}: volume");
     if v_sub > 1e-3 * view.properties().volume {
         let b_from_pieces = g + displacement.center;
@@ -89,12 +89,15 @@ fn upright_box_matches_closed_form() {
     let mut scratch = Scratch::new(&view);
     let fluid = Fluid::sea_water();
     let out = scratch
-        .compute_hydrostatics(&view, &BodyPose::new(position, Point3::origin()), &FlatWater::new(0.0), 0.0, &fluid)
+        .compute_with_pieces(
+            &view,
+            &StepInput::new(BodyPose::new(position, Point3::origin()), &FlatWater::new(0.0)).fluid(fluid),
+        )
         .unwrap();
     let v = 2.0 * 4.0 * 0.3;
     assert!((out.force - Vector3::new(0.0, fluid.specific_weight() * v, 0.0)).norm() < 1e-9 * out.force.norm());
     assert!(out.torque.norm() < 1e-9 * out.force.norm());
-    let d = Displacement::from_submerged(scratch.submerged());
+    let d = Displacement::from_submerged(scratch.submerged(&view).unwrap());
     assert!((d.volume - v).abs() < 1e-12);
     assert!((d.center - Vector3::new(0.0, -0.35, 0.0)).norm() < 1e-12, "{}", d.center);
     // Wetted area: bottom 8 m² plus the sides below water, 2·(2 + 4)·0.3.
@@ -116,7 +119,7 @@ fn sphere_cap_matches_analytic_volume_within_faceting() {
         let mut scratch = Scratch::new(&view);
         let pose = BodyPose::new(Isometry3::translation(0.0, r - h, 0.0), Point3::origin());
         let fluid = Fluid { density: 1000.0, gravity: 10.0 };
-        let out = scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(0.0), 0.0, &fluid).unwrap();
+        let out = scratch.compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(0.0)).fluid(fluid)).unwrap();
         errors.push((out.force.y / fluid.specific_weight() - exact).abs() / exact);
     }
     for w in errors.windows(2) {
@@ -143,7 +146,10 @@ fn f32_matches_archimedes_to_single_precision() {
             UnitQuaternion::from_quaternion(p.rotation.quaternion().cast::<f32>()),
         );
         let out = scratch
-            .compute_hydrostatics(&view, &BodyPose::new(pose32, Point3::origin()), &FlatWater::new(0.0f32), 0.0, &fluid)
+            .compute_with_pieces(
+                &view,
+                &StepInput::new(BodyPose::new(pose32, Point3::origin()), &FlatWater::new(0.0f32)).fluid(fluid),
+            )
             .unwrap();
         let world: Vec<_> = hull64.vertices().iter().map(|v| pose32.cast::<f64>() * v).collect();
         let (v_sub, b) = reference_submerged(&world, hull64.triangles(), 0.0);
@@ -169,7 +175,7 @@ fn far_from_origin_f32_keeps_the_torque() {
     let run = |scratch: &mut Scratch<f32>, x: f32, z: f32| {
         let pose =
             BodyPose::new(Isometry3::from_parts(Translation3::new(x, -0.1, z), heel), Point3::new(0.0, -0.2, 0.0));
-        scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(0.0f32), 0.0, &fluid).unwrap()
+        scratch.compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(0.0f32)).fluid(fluid)).unwrap()
     };
     let near = run(&mut scratch, 0.0, 0.0);
     let far = run(&mut scratch, 10_000.0, -7_000.0);

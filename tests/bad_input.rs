@@ -4,8 +4,8 @@ use hull_core::clip::{SubmergedTriangle, WaterlineSegment};
 use hull_core::nalgebra::{self, Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{AiryWaves, FlatWater, HeightField, SeaState, WaterSurface, WaveComponent};
 use hull_core::{
-    BodyMotion, BodyPose, BufferKind, Fluid, Hull, HydrodynamicParams, MeshError, OwnedHull, Scratch, StepBuffers,
-    StepError, WaterError, compute_forces, compute_hydrostatics, shapes,
+    BodyMotion, BodyPose, BufferKind, Fluid, Hull, HydrodynamicParams, MeshError, OwnedHull, PieceBuffers, Scratch,
+    StepBuffers, StepError, StepInput, WaterError, compute, shapes,
 };
 
 fn unit_box() -> OwnedHull<f64> {
@@ -80,12 +80,12 @@ fn degenerate_triangles_are_counted_and_harmless() {
     assert_eq!(hull.as_hull().degenerate_triangles().collect::<Vec<_>>(), vec![12, 13]);
     let mut scratch = Scratch::new(&hull.as_hull());
     let out = scratch
-        .compute_hydrostatics(
+        .compute_with_pieces(
             &hull.as_hull(),
-            &BodyPose::new(Isometry3::translation(0.0, -2.0, 0.0), Point3::origin()),
-            &FlatWater::new(0.0),
-            0.0,
-            &Fluid::sea_water(),
+            &StepInput::new(
+                BodyPose::new(Isometry3::translation(0.0, -2.0, 0.0), Point3::origin()),
+                &FlatWater::new(0.0),
+            ),
         )
         .unwrap();
     assert!((out.force.y - Fluid::<f64>::sea_water().specific_weight()).abs() < 1e-9);
@@ -106,33 +106,34 @@ fn step_errors() {
     // NaN pose, NaN centre of mass, non-unit quaternion, NaN time.
     let nan_pose = BodyPose::new(Isometry3::translation(f64::NAN, 0.0, 0.0), Point3::origin());
     assert_eq!(
-        scratch.compute_hydrostatics(&hull, &nan_pose, &water, 0.0, &fluid).unwrap_err(),
+        scratch.compute_with_pieces(&hull, &StepInput::new(nan_pose, &water).fluid(fluid)).unwrap_err(),
         StepError::NonFinitePose
     );
     let nan_com = BodyPose::new(Isometry3::identity(), Point3::new(0.0, f64::NAN, 0.0));
     assert_eq!(
-        scratch.compute_hydrostatics(&hull, &nan_com, &water, 0.0, &fluid).unwrap_err(),
+        scratch.compute_with_pieces(&hull, &StepInput::new(nan_com, &water).fluid(fluid)).unwrap_err(),
         StepError::NonFinitePose
     );
     let stretched = Isometry3::from_parts(
         Translation3::identity(),
         UnitQuaternion::new_unchecked(Quaternion::new(2.0, 0.0, 0.0, 0.0)),
     );
-    let err = scratch.compute_hydrostatics(&hull, &BodyPose::new(stretched, Point3::origin()), &water, 0.0, &fluid);
+    let err = scratch
+        .compute_with_pieces(&hull, &StepInput::new(BodyPose::new(stretched, Point3::origin()), &water).fluid(fluid));
     assert_eq!(err.unwrap_err(), StepError::NonFinitePose);
     assert_eq!(
-        scratch.compute_hydrostatics(&hull, &good, &water, f64::NAN, &fluid).unwrap_err(),
+        scratch.compute_with_pieces(&hull, &StepInput::new(good, &water).time(f64::NAN).fluid(fluid)).unwrap_err(),
         StepError::NonFinitePose
     );
     // Bad fluid.
     let negative = Fluid { density: -1.0, gravity: 9.81 };
     assert_eq!(
-        scratch.compute_hydrostatics(&hull, &good, &water, 0.0, &negative).unwrap_err(),
+        scratch.compute_with_pieces(&hull, &StepInput::new(good, &water).fluid(negative)).unwrap_err(),
         StepError::InvalidFluid { name: "density" }
     );
     let nan_g = Fluid { density: 1000.0, gravity: f64::NAN };
     assert_eq!(
-        scratch.compute_hydrostatics(&hull, &good, &water, 0.0, &nan_g).unwrap_err(),
+        scratch.compute_with_pieces(&hull, &StepInput::new(good, &water).fluid(nan_g)).unwrap_err(),
         StepError::InvalidFluid { name: "gravity" }
     );
     // Water that answers NaN: the error names the vertex.
@@ -142,26 +143,24 @@ fn step_errors() {
             Ok(if x > 0.0 { f64::NAN } else { 0.0 })
         }
     }
-    let err = scratch.compute_hydrostatics(&hull, &good, &Broken, 0.0, &fluid).unwrap_err();
+    let err = scratch.compute_with_pieces(&hull, &StepInput::new(good, &Broken).fluid(fluid)).unwrap_err();
     let StepError::NonFiniteWaterHeight { vertex } = err else { panic!("{err}") };
     assert!(hull.vertices()[vertex].x > 0.0);
     // Overflow: a density so large that ρ g V is infinite.
     let huge = Fluid { density: f64::MAX, gravity: 9.81 };
     assert_eq!(
         scratch
-            .compute_hydrostatics(
+            .compute_with_pieces(
                 &hull,
-                &BodyPose::new(Isometry3::translation(0.0, -5.0, 0.0), Point3::origin()),
-                &water,
-                0.0,
-                &huge
+                &StepInput::new(BodyPose::new(Isometry3::translation(0.0, -5.0, 0.0), Point3::origin()), &water)
+                    .fluid(huge)
             )
             .unwrap_err(),
         StepError::NonFiniteResult
     );
     // After errors the scratch reports no pieces, and a good step still works.
-    assert!(scratch.submerged().is_empty());
-    assert!(scratch.compute_hydrostatics(&hull, &good, &water, 0.0, &fluid).is_ok());
+    assert_eq!(scratch.piece_counts().submerged(), 0);
+    assert!(scratch.compute_with_pieces(&hull, &StepInput::new(good, &water).fluid(fluid)).is_ok());
 }
 
 #[test]
@@ -169,35 +168,40 @@ fn too_small_buffers_name_the_buffer_and_write_nothing() {
     let cube = unit_box();
     let hull = cube.as_hull();
     let (v, t) = (hull.vertices().len(), hull.triangles().len());
-    let fluid = Fluid::sea_water();
     let pose = BodyPose::new(Isometry3::translation(0.0, -0.3, 0.0), Point3::origin());
-    for (kind, short) in [
-        (BufferKind::PointsWorld, 0),
-        (BufferKind::PointsRelative, 1),
-        (BufferKind::Heights, 2),
-        (BufferKind::Submerged, 3),
-        (BufferKind::Waterline, 4),
+    // Waves: the heights, and for the terms that read the water's velocity the world points,
+    // are per vertex.
+    let waves = AiryWaves::new([WaveComponent::new(0.2, 8.0, 0.0, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
+    let motion = BodyMotion { linear_velocity: Vector3::new(1.0, 0.0, 0.0), ..BodyMotion::at_rest(500.0) };
+    let every = StepInput::new(pose, &waves).dt(0.01).motion(motion).params(HydrodynamicParams::default());
+    for kind in [
+        BufferKind::PointsWorld,
+        BufferKind::Heights,
+        BufferKind::WaterVelocities,
+        BufferKind::PreviousFlux,
+        BufferKind::Submerged,
+        BufferKind::Waterline,
     ] {
-        let mut ws = vec![Point3::origin(); v - (short == 0) as usize];
-        let mut rel = vec![Vector3::zeros(); v - (short == 1) as usize];
-        let mut h = vec![0.0; v - (short == 2) as usize];
-        let mut sub = vec![SubmergedTriangle::default(); 2 * t - (short == 3) as usize];
-        let mut wl = vec![WaterlineSegment::default(); t - (short == 4) as usize];
-        let mut buffers = StepBuffers {
-            points_ws: &mut ws,
-            points_rel: &mut rel,
-            heights: &mut h,
-            water_velocities: &mut [],
-            submerged: &mut sub,
-            waterline: &mut wl,
-            previous_flux: &mut [],
-        };
-        let err = compute_hydrostatics(&hull, &pose, &FlatWater::new(0.0), 0.0, &fluid, &mut buffers).unwrap_err();
+        let short = |k: BufferKind| usize::from(k == kind);
+        let mut ws = vec![Point3::origin(); v - short(BufferKind::PointsWorld)];
+        let mut h = vec![0.0; v - short(BufferKind::Heights)];
+        let mut u = vec![Vector3::zeros(); v - short(BufferKind::WaterVelocities)];
+        let mut flux = vec![f64::NAN; t - short(BufferKind::PreviousFlux)];
+        let mut sub = vec![SubmergedTriangle::default(); 2 * t - short(BufferKind::Submerged)];
+        let mut wl = vec![WaterlineSegment::default(); t - short(BufferKind::Waterline)];
+        let mut buffers =
+            StepBuffers { points_ws: &mut ws, heights: &mut h, water_velocities: &mut u, previous_flux: &mut flux };
+        let mut blocks = vec![hull_core::pieces::PieceBlock::empty(); hull.block_count()];
+        let mut pieces = PieceBuffers::new(&hull, &mut blocks, &mut sub, &mut wl).unwrap();
+        let err = compute(&hull, &every, &mut buffers, &mut pieces).unwrap_err();
         let StepError::BufferTooSmall { buffer, needed, got } = err else { panic!("{err}") };
         assert_eq!(buffer, kind);
         assert_eq!(needed, got + 1);
+        assert_eq!(pieces.counts().submerged(), 0);
         assert!(sub.iter().all(|p| *p == SubmergedTriangle::default()), "{kind:?}: wrote into the buffer");
-        assert!(h.iter().all(|x| *x == 0.0));
+        assert!(wl.iter().all(|p| *p == WaterlineSegment::default()), "{kind:?}: wrote into the buffer");
+        // The message names the buffer and the sizes.
+        assert!(err.to_string().contains(&needed.to_string()), "{err}");
     }
 }
 
@@ -210,23 +214,15 @@ fn water_velocity_buffer_and_values() {
     let (v, t) = (hull.vertices().len(), hull.triangles().len());
     let pose = BodyPose::new(Isometry3::translation(0.0, 0.1, 0.0), Point3::origin());
     let motion = BodyMotion { linear_velocity: Vector3::new(1.0, 0.0, 0.0), ..BodyMotion::at_rest(500.0) };
-    let fluid = Fluid::sea_water();
     let params = HydrodynamicParams::default();
     let waves = AiryWaves::new([WaveComponent::new(0.2, 8.0, 0.0, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
-    let (mut ws, mut rel, mut h) = (vec![Point3::origin(); v], vec![Vector3::zeros(); v], vec![0.0; v]);
-    let (mut sub, mut wl) = (vec![SubmergedTriangle::default(); 2 * t], vec![WaterlineSegment::default(); t]);
+    let (mut ws, mut h) = (vec![Point3::origin(); v], vec![0.0; v]);
     let mut flux = vec![f64::NAN; t];
     let mut run = |water: &dyn WaterSurface<f64>, velocities: &mut [Vector3<f64>]| {
-        let mut buffers = StepBuffers {
-            points_ws: &mut ws,
-            points_rel: &mut rel,
-            heights: &mut h,
-            water_velocities: velocities,
-            submerged: &mut sub,
-            waterline: &mut wl,
-            previous_flux: &mut flux,
-        };
-        compute_forces(&hull, &pose, &motion, water, 0.0, 0.01, &fluid, &params, &mut buffers)
+        let mut buffers =
+            StepBuffers { points_ws: &mut ws, heights: &mut h, water_velocities: velocities, previous_flux: &mut flux };
+        let input = StepInput::new(pose, water).dt(0.01).motion(motion).params(params);
+        compute(&hull, &input, &mut buffers, &mut ())
     };
     // Still water: no buffer needed.
     assert!(run(&FlatWater::new(0.0), &mut []).is_ok());
@@ -287,7 +283,7 @@ fn water_parameter_errors() {
     let cube = unit_box();
     let mut scratch = Scratch::new(&cube.as_hull());
     let pose = BodyPose::new(Isometry3::translation(1.0, 0.0, 1.0), Point3::origin());
-    let err = scratch.compute_hydrostatics(&cube.as_hull(), &pose, &grid, 0.0, &Fluid::sea_water()).unwrap_err();
+    let err = scratch.compute_with_pieces(&cube.as_hull(), &StepInput::new(pose, &grid)).unwrap_err();
     assert!(matches!(err, StepError::NonFiniteWaterHeight { .. }), "{err}");
     assert!(matches!(grid.elevation(f64::NAN, 0.0, 0.0), Err(WaterError::NonFiniteQuery)));
 }

@@ -11,7 +11,7 @@ use hull_core::clip::{TriangleCut, cut_triangle};
 use hull_core::hydrostatics::pressure_force;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::FlatWater;
-use hull_core::{BodyPose, Fluid, Scratch, shapes};
+use hull_core::{BodyPose, Fluid, Scratch, StepInput, shapes};
 use proptest::prelude::*;
 
 const RHO_G: f64 = 1025.0 * 9.81;
@@ -96,7 +96,7 @@ proptest! {
             let fluid = Fluid::sea_water();
             let mut force = |ty: f64, r: f64| {
                 let pose = Isometry3::from_parts(Translation3::new(x, ty, 0.0), UnitQuaternion::from_euler_angles(r, pitch, 0.0));
-                scratch.compute_hydrostatics(&view, &BodyPose::new(pose, Point3::origin()), &FlatWater::new(0.0), 0.0, &fluid).unwrap().force
+                scratch.compute_with_pieces(&view, &StepInput::new(BodyPose::new(pose, Point3::origin()), &FlatWater::new(0.0)).fluid(fluid)).unwrap().force
             };
             let (dy, dr) = (d[0] * 1e-6, d[1] * 1e-6);
             let f1 = force(y, roll);

@@ -8,16 +8,18 @@
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent};
-use hull_core::{BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Real, Scratch, WaterForces, shapes};
+use hull_core::{
+    BodyMotion, BodyPose, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, WaterForces,
+    shapes,
+};
 
 fn every_force() -> HydrodynamicParams<f64> {
     HydrodynamicParams { damping: Some(Damping::from_decay_time(1000.0, 800.0, 3.0)), ..HydrodynamicParams::default() }
 }
 
 fn finite<T: Real>(out: &WaterForces<T>) -> bool {
-    let kinds = out.breakdown.kinds();
     out.force.iter().chain(out.torque.iter()).all(|x| x.is_finite())
-        && kinds.iter().all(|(_, w)| w.force.iter().chain(w.torque.iter()).all(|x| x.is_finite()))
+        && out.breakdown.iter().all(|(_, w)| w.force.iter().chain(w.torque.iter()).all(|x| x.is_finite()))
         && out.wetted_area.is_finite()
         && out.waterline_length.is_finite()
 }
@@ -30,27 +32,35 @@ fn step_twice<T: Real, W: WaterSurface<T>>(
     water: &W,
     params: &HydrodynamicParams<T>,
 ) -> WaterForces<T> {
+    step_twice_counting(hull, pose, motion, water, params).0
+}
+
+/// [`step_twice`] with the counts of submerged pieces and waterline segments it kept.
+fn step_twice_counting<T: Real, W: WaterSurface<T>>(
+    hull: &OwnedHull<T>,
+    pose: &BodyPose<T>,
+    motion: &BodyMotion<T>,
+    water: &W,
+    params: &HydrodynamicParams<T>,
+) -> (WaterForces<T>, usize, usize) {
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
     let fluid = Fluid::sea_water();
     let dt = T::lit(1.0 / 60.0);
-    scratch.compute_forces(&view, pose, motion, water, T::zero(), dt, &fluid, params).unwrap();
-    let out = scratch.compute_forces(&view, pose, motion, water, dt, dt, &fluid, params).unwrap();
+    scratch
+        .compute_with_pieces(
+            &view,
+            &StepInput::new(*pose, water).time(T::zero()).dt(dt).motion(*motion).fluid(fluid).params(*params),
+        )
+        .unwrap();
+    let out = scratch
+        .compute_with_pieces(
+            &view,
+            &StepInput::new(*pose, water).time(dt).dt(dt).motion(*motion).fluid(fluid).params(*params),
+        )
+        .unwrap();
     assert!(finite(&out), "non-finite output: {out:?}");
-    out
-}
-
-fn params_f32(p: &HydrodynamicParams<f64>) -> HydrodynamicParams<f32> {
-    let d = p.damping.unwrap();
-    HydrodynamicParams {
-        damping: Some(Damping {
-            linear: d.linear as f32,
-            linear_quadratic: d.linear_quadratic as f32,
-            angular: d.angular as f32,
-            angular_quadratic: d.angular_quadratic as f32,
-        }),
-        ..HydrodynamicParams::default()
-    }
+    (out, scratch.piece_counts().submerged(), scratch.waterline().len())
 }
 
 /// Deep under water (1 km), still water: the hydrostatic force is `ρ g V` up to 1e-9
@@ -72,7 +82,7 @@ fn deep_under_water_is_archimedes() {
             ),
             centroid,
         );
-        let out = step_twice(
+        let (out, submerged, waterline) = step_twice_counting(
             &hull,
             &pose,
             &BodyMotion::at_rest(1000.0),
@@ -80,13 +90,13 @@ fn deep_under_water_is_archimedes() {
             &HydrodynamicParams::default(),
         );
         let weight = Fluid::<f64>::sea_water().specific_weight() * hull.properties().volume;
-        let f = out.breakdown.hydrostatic.force;
+        let f = out.breakdown[ForceKind::Hydrostatic].force;
         assert!((f.y - weight).abs() <= 1e-9 * weight, "{name}: {} vs {weight}", f.y);
         assert!(f.x.abs() + f.z.abs() <= 1e-9 * weight, "{name}: {f}");
         let size = (hull.properties().bounds_max - hull.properties().bounds_min).norm();
-        assert!(out.breakdown.hydrostatic.torque.norm() <= 1e-9 * weight * size, "{name}: {}", out.torque);
-        assert_eq!(out.submerged_count, hull.triangles().len(), "{name}");
-        assert_eq!(out.waterline_count, 0, "{name}");
+        assert!(out.breakdown[ForceKind::Hydrostatic].torque.norm() <= 1e-9 * weight * size, "{name}: {}", out.torque);
+        assert_eq!(submerged, hull.triangles().len(), "{name}");
+        assert_eq!(waterline, 0, "{name}");
         assert!((out.wetted_area - out.hull_area).abs() <= 1e-12 * out.hull_area);
     }
 }
@@ -104,7 +114,7 @@ fn deep_under_waves_the_pressure_follows_the_surface_slope() {
     for (x, z, t) in [(5.0, -3.0, 0.0), (12.0, 4.0, 1.3), (-7.0, 20.0, 4.1)] {
         let pose = BodyPose::new(Isometry3::translation(x, -1000.0, z), Point3::origin());
         let mut scratch = Scratch::new(&hull.as_hull());
-        let out = scratch.compute_hydrostatics(&hull.as_hull(), &pose, &waves, t, &Fluid::sea_water()).unwrap();
+        let out = scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &waves).time(t)).unwrap();
         assert!(finite(&out));
         // The elevation's slope at the centre, by central differences.
         let e = 1e-4;
@@ -132,15 +142,15 @@ fn far_above_the_water_only_the_air_acts() {
         angular_velocity: Vector3::new(1.0, 2.0, -1.0),
         mass: 3000.0,
     };
-    let out = step_twice(&hull, &pose, &motion, &FlatWater::new(0.0), &every_force());
-    assert_eq!((out.submerged_count, out.waterline_count), (0, 0));
+    let (out, submerged, waterline) = step_twice_counting(&hull, &pose, &motion, &FlatWater::new(0.0), &every_force());
+    assert_eq!((submerged, waterline), (0, 0));
     assert_eq!(out.wetted_area, 0.0);
-    for (kind, w) in out.breakdown.kinds() {
-        if kind != "air" {
+    for (kind, w) in out.breakdown.iter() {
+        if kind != ForceKind::Air {
             assert!(w.force == Vector3::zeros() && w.torque == Vector3::zeros(), "{kind}: {w:?}");
         }
     }
-    assert!(out.breakdown.air.force.dot(&motion.linear_velocity) < 0.0);
+    assert!(out.breakdown[ForceKind::Air].force.dot(&motion.linear_velocity) < 0.0);
 }
 
 /// Spinning at 100 rad/s (a hull tip at 500 m/s) and moving at 100 m/s, half submerged:
@@ -166,7 +176,7 @@ fn spinning_fast_and_moving_at_100_metres_per_second() {
         let out = step_twice(&hull, &pose, &motion, &FlatWater::new(0.0), &every_force());
         let v_max = linear.norm() + angular.norm() * 5.0;
         let bound = 0.5 * fluid.density * 10.0 * v_max * v_max * out.hull_area;
-        for (kind, w) in out.breakdown.kinds().into_iter().skip(1) {
+        for (kind, w) in out.breakdown.iter().skip(1) {
             let power = w.force.dot(&linear) + w.torque.dot(&angular);
             let scale = w.force.norm() * linear.norm() + w.torque.norm() * angular.norm();
             assert!(power <= 1e-9 * scale, "{kind} injects {power} W at v = {linear}, ω = {angular}");
@@ -189,7 +199,9 @@ fn tiny_and_huge_hulls_keep_their_relative_accuracy() {
         let pose =
             BodyPose::new(Isometry3::translation(T::zero(), T::lit(0.25 * half - draft), T::zero()), Point3::origin());
         let fluid = Fluid::<T>::sea_water();
-        let out = scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(T::zero()), T::zero(), &fluid).unwrap();
+        let out = scratch
+            .compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(T::zero())).time(T::zero()).fluid(fluid))
+            .unwrap();
         let volume = 2.0 * half * 2.0 * 0.5 * half * draft;
         let expected = fluid.specific_weight().to_f64() * volume;
         let got = out.force.y.to_f64();
@@ -224,7 +236,7 @@ fn a_hull_100_km_from_the_origin_keeps_its_precision_in_f32() {
             angular_velocity: Vector3::new(0.2, 0.1, -0.3),
             mass: 2000.0,
         };
-        let params = params_f32(&every_force());
+        let params: HydrodynamicParams<f32> = every_force().cast();
         let at = |x: f32, z: f32| {
             let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(x, -0.3, z), rotation), Point3::origin());
             // Flat water: the surface is the same everywhere, so the answers must agree.
@@ -234,7 +246,7 @@ fn a_hull_100_km_from_the_origin_keeps_its_precision_in_f32() {
         let far = at(100_000.0, -100_000.0);
         let weight = 1025.0 * 9.81 * hull.properties().volume as f32;
         let size = (hull.properties().bounds_max - hull.properties().bounds_min).norm() as f32;
-        for ((kind, a), (_, b)) in near.breakdown.kinds().into_iter().zip(far.breakdown.kinds()) {
+        for ((kind, a), (_, b)) in near.breakdown.iter().zip(far.breakdown.iter()) {
             let scale = weight.max(a.force.norm());
             assert!((a.force - b.force).norm() <= 1e-4 * scale, "{name} {kind}: {} vs {}", a.force, b.force);
             assert!((a.torque - b.torque).norm() <= 1e-4 * scale * size, "{name} {kind}: {} vs {}", a.torque, b.torque);

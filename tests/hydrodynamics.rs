@@ -5,7 +5,8 @@ use hull_core::hydrodynamics::{Damping, PressureDrag, Suction, friction_coeffici
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{FlatWater, WithCurrent};
 use hull_core::{
-    BodyMotion, BodyPose, BufferKind, Fluid, HydrodynamicParams, OwnedHull, Scratch, StepError, WaterForces, shapes,
+    BodyMotion, BodyPose, BufferKind, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepError, StepInput,
+    WaterForces, shapes,
 };
 use hull_validation::Rng;
 
@@ -34,7 +35,9 @@ fn step(
 ) -> WaterForces<f64> {
     let water = WithCurrent::new(FlatWater::new(0.0), current);
     let pose = BodyPose::new(pose, Point3::origin());
-    scratch.compute_forces(&hull.as_hull(), &pose, &motion, &water, 0.0, DT, &Fluid::sea_water(), params).unwrap()
+    scratch
+        .compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &water).dt(DT).motion(motion).params(*params))
+        .unwrap()
 }
 
 #[test]
@@ -47,7 +50,7 @@ fn at_rest_in_still_water_every_hydrodynamic_term_is_exactly_zero() {
             // Twice, so that slamming has a history on the second step.
             for _ in 0..2 {
                 let out = step(&mut scratch, &hull, pose, BodyMotion::at_rest(1000.0), Vector3::zeros(), &all_on());
-                for (kind, w) in out.breakdown.kinds().into_iter().skip(1) {
+                for (kind, w) in out.breakdown.iter().skip(1) {
                     assert!(w.force == Vector3::zeros() && w.torque == Vector3::zeros(), "{name}: {kind} = {w:?}");
                 }
             }
@@ -89,11 +92,11 @@ fn no_dissipative_term_injects_energy() {
             let v_rel = motion.linear_velocity - current;
             let b = out.breakdown;
             for (kind, w) in [
-                ("damping", b.damping),
-                ("viscous", b.viscous),
-                ("pressure_drag", b.pressure_drag),
-                ("suction", b.suction),
-                ("slamming", b.slamming),
+                ("damping", b[ForceKind::Damping]),
+                ("viscous", b[ForceKind::Viscous]),
+                ("pressure_drag", b[ForceKind::PressureDrag]),
+                ("suction", b[ForceKind::Suction]),
+                ("slamming", b[ForceKind::Slamming]),
             ] {
                 let power = w.force.dot(&v_rel) + w.torque.dot(&motion.angular_velocity);
                 let scale =
@@ -101,15 +104,15 @@ fn no_dissipative_term_injects_energy() {
                 assert!(power <= 1e-9 * scale, "{name}: {kind} power {power} > 0 (scale {scale})");
             }
             // Air acts on the translation relative to the (still) air.
-            assert!(b.air.force.dot(&motion.linear_velocity) <= 0.0, "{name}: air");
+            assert!(b[ForceKind::Air].force.dot(&motion.linear_velocity) <= 0.0, "{name}: air");
             // Suction is bounded: |F| ≤ (C_SD1 s + C_SD2 s²) A_wet with s the largest point speed.
             let suction = params.suction.unwrap();
             let s_max = (v_rel.norm() + motion.angular_velocity.norm() * radius) / suction.reference_speed;
             let bound = (suction.linear * s_max + suction.quadratic * s_max * s_max) * out.wetted_area;
             assert!(
-                b.suction.force.norm() <= bound * (1.0 + 1e-12),
+                b[ForceKind::Suction].force.norm() <= bound * (1.0 + 1e-12),
                 "{name}: suction {} > {bound}",
-                b.suction.force.norm()
+                b[ForceKind::Suction].force.norm()
             );
         }
     }
@@ -139,7 +142,7 @@ fn breakdown_sums_to_the_total() {
     let out = step(&mut scratch, &hull, pose, motion, Vector3::zeros(), &all_on());
     let total = out.breakdown.total();
     assert_eq!((total.force, total.torque), (out.force, out.torque));
-    assert!(out.breakdown.kinds().iter().skip(1).all(|(_, w)| w.force.norm() > 0.0), "{:?}", out.breakdown);
+    assert!(out.breakdown.iter().skip(1).all(|(_, w)| w.force.norm() > 0.0), "{:?}", out.breakdown);
 }
 
 fn drag_at(speed: f64, params: &HydrodynamicParams<f64>) -> WaterForces<f64> {
@@ -156,8 +159,10 @@ fn drag_scales_as_the_formulas_say_and_is_symmetric() {
         HydrodynamicParams { viscous: HydrodynamicParams::default().viscous, ..HydrodynamicParams::none() };
     let nu = viscous_only.viscous.unwrap().kinematic_viscosity;
     let (v1, v2) = (2.0, 4.0);
-    let (f1, f2) =
-        (drag_at(v1, &viscous_only).breakdown.viscous.force.x, drag_at(v2, &viscous_only).breakdown.viscous.force.x);
+    let (f1, f2) = (
+        drag_at(v1, &viscous_only).breakdown[ForceKind::Viscous].force.x,
+        drag_at(v2, &viscous_only).breakdown[ForceKind::Viscous].force.x,
+    );
     // The wetted length along the flow of an upright Wigley hull is its length, 10 m.
     let ratio_cf = friction_coefficient(v2 * 10.0 / nu, 1e3) / friction_coefficient(v1 * 10.0 / nu, 1e3);
     let exponent = (f2 / f1).ln() / 2f64.ln();
@@ -173,7 +178,10 @@ fn drag_scales_as_the_formulas_say_and_is_symmetric() {
     for (params, power) in [(only(0.0, 100.0), 2.0), (only(100.0, 0.0), 1.0)] {
         let a = drag_at(v1, &params).breakdown;
         let b = drag_at(v2, &params).breakdown;
-        for (fa, fb) in [(a.pressure_drag.force.x, b.pressure_drag.force.x), (a.suction.force.x, b.suction.force.x)] {
+        for (fa, fb) in [
+            (a[ForceKind::PressureDrag].force.x, b[ForceKind::PressureDrag].force.x),
+            (a[ForceKind::Suction].force.x, b[ForceKind::Suction].force.x),
+        ] {
             let exponent = (fb / fa).ln() / 2f64.ln();
             assert!((exponent - power).abs() < 1e-9, "exponent {exponent} vs {power}");
         }
@@ -182,7 +190,9 @@ fn drag_scales_as_the_formulas_say_and_is_symmetric() {
     // yaw moment (to rounding of the force scale).
     let out = drag_at(5.0, &all_on());
     let scale = out.force.norm();
-    let hydro = out.breakdown.viscous.force + out.breakdown.pressure_drag.force + out.breakdown.suction.force;
+    let hydro = out.breakdown[ForceKind::Viscous].force
+        + out.breakdown[ForceKind::PressureDrag].force
+        + out.breakdown[ForceKind::Suction].force;
     assert!(hydro.x < 0.0);
     assert!(out.force.z.abs() < 1e-9 * scale, "side force {}", out.force.z);
     assert!(out.torque.y.abs() < 1e-9 * scale * 10.0, "yaw moment {}", out.torque.y);
@@ -197,7 +207,7 @@ fn currents_push_a_hull_at_rest_and_leave_a_drifting_one_alone() {
     let params = all_on();
     // At rest in the world, the current drags the hull along with it.
     let out = step(&mut scratch, &hull, Isometry3::identity(), BodyMotion::at_rest(2800.0), current, &params);
-    let water_drag = out.force - out.breakdown.hydrostatic.force - out.breakdown.air.force;
+    let water_drag = out.force - out.breakdown[ForceKind::Hydrostatic].force - out.breakdown[ForceKind::Air].force;
     assert!(water_drag.dot(&current) > 0.0, "{water_drag}");
     // Drifting with the current (in still air moving with it too), nothing acts but buoyancy.
     let drifting = BodyMotion { linear_velocity: current, ..BodyMotion::at_rest(2800.0) };
@@ -206,7 +216,7 @@ fn currents_push_a_hull_at_rest_and_leave_a_drifting_one_alone() {
     scratch.reset_history();
     for _ in 0..2 {
         let out = step(&mut scratch, &hull, Isometry3::identity(), drifting, current, &with_wind);
-        for (kind, w) in out.breakdown.kinds().into_iter().skip(1) {
+        for (kind, w) in out.breakdown.iter().skip(1) {
             assert!(w.force == Vector3::zeros() && w.torque == Vector3::zeros(), "{kind} = {w:?}");
         }
     }
@@ -224,7 +234,7 @@ fn slam(speed: f64) -> Vector3<f64> {
     step(&mut scratch, &hull, Isometry3::translation(0.0, y0, 0.0), motion, Vector3::zeros(), &params);
     let out =
         step(&mut scratch, &hull, Isometry3::translation(0.0, y0 + speed * DT, 0.0), motion, Vector3::zeros(), &params);
-    out.breakdown.slamming.force
+    out.breakdown[ForceKind::Slamming].force
 }
 
 #[test]
@@ -249,9 +259,9 @@ fn slamming_acts_on_entry_only_and_rises_with_entry_speed() {
     let out = last.unwrap();
     // Translating the hull changes its relative geometry only by rounding.
     assert!(
-        out.breakdown.slamming.force.norm() <= 1e-12 * out.breakdown.pressure_drag.force.norm(),
+        out.breakdown[ForceKind::Slamming].force.norm() <= 1e-12 * out.breakdown[ForceKind::PressureDrag].force.norm(),
         "{:?}",
-        out.breakdown.slamming
+        out.breakdown[ForceKind::Slamming]
     );
 }
 
@@ -272,10 +282,15 @@ fn hydrostatics_only_is_the_hydrostatic_step() {
     };
     let water = FlatWater::new(0.0);
     let fluid = Fluid::sea_water();
-    let x = a.compute_forces(&view, &pose, &motion, &water, 0.0, DT, &fluid, &HydrodynamicParams::none()).unwrap();
-    let y = b.compute_hydrostatics(&view, &pose, &water, 0.0, &fluid).unwrap();
+    let x = a
+        .compute_with_pieces(
+            &view,
+            &StepInput::new(pose, &water).dt(DT).motion(motion).fluid(fluid).params(HydrodynamicParams::none()),
+        )
+        .unwrap();
+    let y = b.compute_with_pieces(&view, &StepInput::new(pose, &water).fluid(fluid)).unwrap();
     assert_eq!(x, y);
-    assert_eq!(a.submerged(), b.submerged());
+    assert_eq!(a.submerged(&view).unwrap(), b.submerged(&view).unwrap());
 }
 
 #[test]
@@ -288,7 +303,12 @@ fn bad_parameters_are_typed_errors() {
     let fluid = Fluid::sea_water();
     let motion = BodyMotion::at_rest(800.0);
     let mut run = |motion: &BodyMotion<f64>, dt: f64, fluid: &Fluid<f64>, params: &HydrodynamicParams<f64>| {
-        scratch.compute_forces(&view, &pose, motion, &water, 0.0, dt, fluid, params).unwrap_err()
+        scratch
+            .compute_with_pieces(
+                &view,
+                &StepInput::new(pose, &water).dt(dt).motion(*motion).fluid(*fluid).params(*params),
+            )
+            .unwrap_err()
     };
     let ok = HydrodynamicParams::default();
     assert_eq!(run(&motion, 0.0, &fluid, &ok), StepError::InvalidTimeStep);
@@ -329,7 +349,8 @@ fn bad_parameters_are_typed_errors() {
     // A slamming history shorter than the hull.
     let mut buffers = scratch.buffers();
     buffers.previous_flux = &mut [];
-    let err = hull_core::compute_forces(&view, &pose, &motion, &water, 0.0, DT, &fluid, &ok, &mut buffers).unwrap_err();
+    let input = StepInput::new(pose, &water).dt(DT).motion(motion).fluid(fluid).params(ok);
+    let err = hull_core::compute(&view, &input, &mut buffers, &mut ()).unwrap_err();
     assert_eq!(err, StepError::BufferTooSmall { buffer: BufferKind::PreviousFlux, needed: 12, got: 0 });
 }
 
@@ -347,11 +368,14 @@ fn damping_is_proportional_to_the_submerged_area_ratio() {
     // Bottom face and half the sides wet: r = (1 + 4·0.5)/6 = 1/2.
     let out = step(&mut scratch, &hull, Isometry3::identity(), motion, Vector3::zeros(), &params);
     let r = 0.5;
-    assert!((out.breakdown.damping.force - Vector3::new(0.0, r * (100.0 + 10.0 * 2.0) * 2.0, 0.0)).norm() < 1e-9);
-    assert!((out.breakdown.damping.torque - Vector3::new(0.0, -r * (50.0 + 5.0), 0.0)).norm() < 1e-9);
+    assert!(
+        (out.breakdown[ForceKind::Damping].force - Vector3::new(0.0, r * (100.0 + 10.0 * 2.0) * 2.0, 0.0)).norm()
+            < 1e-9
+    );
+    assert!((out.breakdown[ForceKind::Damping].torque - Vector3::new(0.0, -r * (50.0 + 5.0), 0.0)).norm() < 1e-9);
     // Dry: no damping.
     let out = step(&mut scratch, &hull, Isometry3::translation(0.0, 2.0, 0.0), motion, Vector3::zeros(), &params);
-    assert_eq!(out.breakdown.damping.force, Vector3::zeros());
+    assert_eq!(out.breakdown[ForceKind::Damping].force, Vector3::zeros());
 }
 
 /// Water turning rigidly about the body's centre of mass, `u(p) = Ω × (p − G)`, asked for
@@ -387,31 +411,33 @@ fn per_vertex_water_velocity_is_exact_for_a_rigid_rotation_field() {
             for k in 0..2 {
                 let t = k as f64 * DT;
                 let in_turning_water = turning_water
-                    .compute_forces(
+                    .compute_with_pieces(
                         &view,
-                        &pose,
-                        &BodyMotion { linear_velocity: linear, angular_velocity: Vector3::zeros(), mass: 900.0 },
-                        &water,
-                        t,
-                        DT,
-                        &fluid,
-                        &HydrodynamicParams::default(),
+                        &StepInput::new(pose, &water)
+                            .time(t)
+                            .dt(DT)
+                            .motion(BodyMotion {
+                                linear_velocity: linear,
+                                angular_velocity: Vector3::zeros(),
+                                mass: 900.0,
+                            })
+                            .fluid(fluid)
+                            .params(HydrodynamicParams::default()),
                     )
                     .unwrap();
                 let turning_in_still_water = turning_body
-                    .compute_forces(
+                    .compute_with_pieces(
                         &view,
-                        &pose,
-                        &BodyMotion { linear_velocity: linear, angular_velocity: -spin, mass: 900.0 },
-                        &FlatWater::new(0.0),
-                        t,
-                        DT,
-                        &fluid,
-                        &HydrodynamicParams::default(),
+                        &StepInput::new(pose, &FlatWater::new(0.0))
+                            .time(t)
+                            .dt(DT)
+                            .motion(BodyMotion { linear_velocity: linear, angular_velocity: -spin, mass: 900.0 })
+                            .fluid(fluid)
+                            .params(HydrodynamicParams::default()),
                     )
                     .unwrap();
                 for ((kind, a), (_, b)) in
-                    in_turning_water.breakdown.kinds().into_iter().zip(turning_in_still_water.breakdown.kinds())
+                    in_turning_water.breakdown.iter().zip(turning_in_still_water.breakdown.iter())
                 {
                     let scale = 1.0 + b.force.norm() + b.torque.norm();
                     let diff = (a.force - b.force).norm() + (a.torque - b.torque).norm();
@@ -449,7 +475,7 @@ fn dry_vertices_are_not_asked_for_the_water_velocity() {
     let run = |water: &StillBelow| {
         let mut scratch = Scratch::new(&view);
         scratch
-            .compute_forces(&view, &pose, &motion, water, 0.0, DT, &Fluid::sea_water(), &all_on())
+            .compute_with_pieces(&view, &StepInput::new(pose, water).dt(DT).motion(motion).params(all_on()))
             .map(|out| out.breakdown)
     };
     let reference = run(&StillBelow { poison_above: f64::INFINITY }).unwrap();
@@ -483,16 +509,20 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
             Point3::origin(),
         );
         let mut scratch = Scratch::new(&view);
-        let out =
-            scratch.compute_forces(&view, &pose, &motion, &FlatWater::new(0.0), 0.0, DT, &fluid, &params).unwrap();
-        let pieces = scratch.submerged();
+        let out = scratch
+            .compute_with_pieces(
+                &view,
+                &StepInput::new(pose, &FlatWater::new(0.0)).dt(DT).motion(motion).fluid(fluid).params(params),
+            )
+            .unwrap();
+        let pieces = scratch.submerged(&view).unwrap();
         assert!(pieces.len() > 20, "{name}: too few pieces to test");
         let velocity = |c: &Vector3<f64>| motion.linear_velocity + motion.angular_velocity.cross(c);
         let v_rel = motion.linear_velocity;
         let flow = v_rel.normalize();
         let (lo, hi) = pieces
             .iter()
-            .flat_map(|p| p.points.iter().map(|q| q.dot(&flow)))
+            .flat_map(|p| p.points.into_iter().map(|q| q.dot(&flow)))
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s), hi.max(s)));
         let viscous = params.viscous.unwrap();
         let cf = friction_coefficient(v_rel.norm() * (hi - lo) / viscous.kinematic_viscosity, viscous.min_reynolds);
@@ -530,7 +560,7 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
         let w_hat = w.normalize();
         let (mut f_air, mut t_air) = (Vector3::zeros(), Vector3::zeros());
         for (t, tri) in view.triangles().iter().enumerate() {
-            let [a, b, c] = tri.map(|i| scratch.buffers().points_rel[i as usize]);
+            let [a, b, c] = tri.map(|i| pose.position.rotation * (view.vertices()[i as usize] - pose.center_of_mass));
             let doubled = (b - a).cross(&(c - a));
             let full = doubled.norm() / 2.0;
             let dry = full - wet_area[t];
@@ -544,10 +574,10 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
         }
         let b = &out.breakdown;
         for (kind, got, (force, torque)) in [
-            ("viscous", b.viscous, (f_visc, t_visc)),
-            ("pressure drag", b.pressure_drag, (f_drag, t_drag)),
-            ("suction", b.suction, (f_suct, t_suct)),
-            ("air", b.air, (f_air, t_air)),
+            ("viscous", b[ForceKind::Viscous], (f_visc, t_visc)),
+            ("pressure drag", b[ForceKind::PressureDrag], (f_drag, t_drag)),
+            ("suction", b[ForceKind::Suction], (f_suct, t_suct)),
+            ("air", b[ForceKind::Air], (f_air, t_air)),
         ] {
             let scale = force.norm().max(1e-9);
             assert!(force.norm() > 0.0, "{name} {kind}: the scene does not exercise it");

@@ -11,7 +11,9 @@
 
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent};
-use hull_core::{BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Scratch, WaterForces, shapes};
+use hull_core::{
+    BodyMotion, BodyPose, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput, WaterForces, shapes,
+};
 use proptest::prelude::*;
 
 fn hulls() -> Vec<OwnedHull<f64>> {
@@ -38,7 +40,12 @@ fn sea(seed: u64) -> AiryWaves<f64, Vec<WaveComponent<f64>>> {
     AiryWaves::new(comps, 0.0, None).unwrap()
 }
 
-fn step<W: WaterSurface<f64>>(hull: &OwnedHull<f64>, pose: &BodyPose<f64>, water: &W) -> WaterForces<f64> {
+/// Every force on, with the pieces kept: the forces and the piece and segment counts.
+fn step_counting<W: WaterSurface<f64>>(
+    hull: &OwnedHull<f64>,
+    pose: &BodyPose<f64>,
+    water: &W,
+) -> (WaterForces<f64>, usize, usize) {
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
     let motion = BodyMotion {
@@ -46,14 +53,18 @@ fn step<W: WaterSurface<f64>>(hull: &OwnedHull<f64>, pose: &BodyPose<f64>, water
         angular_velocity: Vector3::new(0.1, 0.2, -0.1),
         mass: 1000.0,
     };
-    let fluid = Fluid::sea_water();
-    scratch.compute_forces(&view, pose, &motion, water, 0.0, 0.02, &fluid, &HydrodynamicParams::default()).unwrap()
+    let input = StepInput::new(*pose, water).dt(0.02).motion(motion).params(HydrodynamicParams::default());
+    let out = scratch.compute_with_pieces(&view, &input).unwrap();
+    (out, scratch.piece_counts().submerged(), scratch.waterline().len())
+}
+
+fn step<W: WaterSurface<f64>>(hull: &OwnedHull<f64>, pose: &BodyPose<f64>, water: &W) -> WaterForces<f64> {
+    step_counting(hull, pose, water).0
 }
 
 fn bits(out: &WaterForces<f64>) -> Vec<u64> {
     let mut v: Vec<u64> = out
         .breakdown
-        .kinds()
         .iter()
         .flat_map(|(_, w)| w.force.iter().chain(w.torque.iter()).map(|x| x.to_bits()).collect::<Vec<_>>())
         .collect();
@@ -73,10 +84,10 @@ proptest! {
     ) {
         let hull = &hulls()[which];
         let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(t.0, t.1, t.2), rotation), Point3::origin());
-        for out in [step(hull, &pose, &FlatWater::new(0.0)), step(hull, &pose, &sea(seed))] {
+        for (out, submerged, waterline) in [step_counting(hull, &pose, &FlatWater::new(0.0)), step_counting(hull, &pose, &sea(seed))] {
             let triangles = hull.triangles().len();
             prop_assert!(out.wetted_area <= out.hull_area * (1.0 + 1e-12));
-            prop_assert!(out.submerged_count <= 2 * triangles && out.waterline_count <= triangles);
+            prop_assert!(submerged <= 2 * triangles && waterline <= triangles);
             prop_assert!(out.force.iter().chain(out.torque.iter()).all(|x| x.is_finite()));
             prop_assert!(out.waterline_length.is_finite() && out.waterline_length >= 0.0);
         }
@@ -117,8 +128,8 @@ proptest! {
         let a = step(hull, &pose, &waves);
         let b = step(hull, &turned, &turned_waves);
         // The motion is given in world axes: turn it too, or compare hydrostatics only.
-        let (fa, ta) = (a.breakdown.hydrostatic.force, a.breakdown.hydrostatic.torque);
-        let (fb, tb) = (b.breakdown.hydrostatic.force, b.breakdown.hydrostatic.torque);
+        let (fa, ta) = (a.breakdown[ForceKind::Hydrostatic].force, a.breakdown[ForceKind::Hydrostatic].torque);
+        let (fb, tb) = (b.breakdown[ForceKind::Hydrostatic].force, b.breakdown[ForceKind::Hydrostatic].torque);
         let scale = 1.0 + fa.norm();
         prop_assert!((turn * fa - fb).norm() <= 1e-9 * scale, "{} vs {}", turn * fa, fb);
         prop_assert!((turn * ta - tb).norm() <= 1e-9 * (scale + ta.norm()), "{} vs {}", turn * ta, tb);
@@ -129,12 +140,12 @@ proptest! {
     fn buoyancy_grows_as_the_hull_goes_down(which in 0usize..5, rotation in rotation()) {
         let hull = &hulls()[which];
         let water = FlatWater::new(0.0);
-        let weight = Fluid::<f64>::sea_water().specific_weight() * hull.properties().volume;
+        let weight = hull_core::Fluid::<f64>::sea_water().specific_weight() * hull.properties().volume;
         let mut previous = -1e-9 * weight;
         for k in 0..=40 {
             let y = 4.0 - 0.2 * k as f64;
             let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(0.0, y, 0.0), rotation), Point3::origin());
-            let lift = step(hull, &pose, &water).breakdown.hydrostatic.force.y;
+            let lift = step(hull, &pose, &water).breakdown[ForceKind::Hydrostatic].force.y;
             prop_assert!(lift >= previous - 1e-9 * weight, "at y = {y}: {lift} after {previous}");
             prop_assert!(lift <= weight * (1.0 + 1e-9));
             previous = lift;

@@ -1,5 +1,5 @@
 //! The step allocates nothing: a counting global allocator sees zero allocations while
-//! the solver runs, for every water surface.
+//! the solver runs, for every water surface, with and without a sink for the pieces.
 #![allow(unsafe_code)] // the GlobalAlloc impl below; the solver itself forbids unsafe code
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -10,8 +10,8 @@ use hull_core::nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use hull_core::water::{
     AiryWaves, FlatWater, GerstnerWaves, HeightField, SeaState, WaterSurface, WaveComponent, WithCurrent,
 };
-use hull_core::{BodyMotion, HydrodynamicParams};
-use hull_core::{BodyPose, Displacement, Fluid, Scratch, compute_hydrostatics, shapes};
+use hull_core::{BodyMotion, HydrodynamicParams, PieceBuffers, StepInput, SubmergedTriangle, WaterlineSegment};
+use hull_core::{BodyPose, Displacement, Scratch, compute, shapes};
 
 struct Counting;
 
@@ -57,7 +57,6 @@ fn run_steps<W: WaterSurface<f64>>(name: &str, water: &W) {
     let hull = shapes::wigley(10.0, 1.2, 0.6, 0.5, 30, 8).unwrap();
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let fluid = Fluid::sea_water();
     let params = HydrodynamicParams {
         damping: Some(Damping::from_decay_time(3000.0, 5000.0, 4.0)),
         ..HydrodynamicParams::default()
@@ -68,18 +67,24 @@ fn run_steps<W: WaterSurface<f64>>(name: &str, water: &W) {
             let rotation = UnitQuaternion::from_euler_angles(0.1 * t.sin(), 0.3 * t, 0.05);
             let pose =
                 BodyPose::new(Isometry3::from_parts(Vector3::new(t, -0.2, -t).into(), rotation), Point3::origin());
-            let out = scratch.compute_hydrostatics(&view, &pose, water, t, &fluid).unwrap();
-            assert!(out.submerged_count > 0);
+            let hydrostatic = StepInput::new(pose, water).time(t);
+            scratch.compute_with_pieces(&view, &hydrostatic).unwrap();
+            assert!(scratch.piece_counts().submerged() > 0);
             let motion = BodyMotion {
                 linear_velocity: Vector3::new(3.0, -0.5 * t.cos(), 0.2),
                 angular_velocity: Vector3::new(0.1, 0.3, 0.0),
                 mass: 3000.0,
             };
-            let fast = scratch.compute_hydrostatics_without_pieces(&view, &pose, water, t, &fluid).unwrap();
+            let fast = scratch.compute(&view, &hydrostatic).unwrap();
             assert!(fast.force.iter().all(|f| f.is_finite()));
-            let out = scratch.compute_forces(&view, &pose, &motion, water, t, 0.1, &fluid, &params).unwrap();
+            let every = hydrostatic.dt(0.1).motion(motion).params(params);
+            let out = scratch.compute(&view, &every).unwrap();
             assert!(out.force.iter().all(|f| f.is_finite()));
-            let d = Displacement::from_submerged(scratch.submerged());
+            let out = scratch.compute_with_pieces(&view, &every).unwrap();
+            assert!(out.force.iter().all(|f| f.is_finite()));
+            let pieces = scratch.submerged(&view).unwrap();
+            let d = Displacement::from_submerged(pieces);
+            assert_eq!(pieces.iter().count(), pieces.len());
             assert!(d.volume.is_finite());
         }
     });
@@ -109,14 +114,23 @@ fn step_allocates_nothing() {
     let mut scratch = Scratch::new(&view);
     let mut storage = vec![0.0; HeightField::<f64, Vec<f64>>::storage_len(33, 33)];
     let waves = AiryWaves::new(comps, 0.0, None).unwrap();
+    let t_count = view.triangles().len();
+    let mut blocks = vec![hull_core::pieces::PieceBlock::empty(); view.block_count()];
+    let mut submerged = vec![SubmergedTriangle::default(); view.submerged_capacity()];
+    let mut waterline = vec![WaterlineSegment::default(); t_count];
     let count = allocations_during(|| {
         let mut grid = HeightField::new(33, 33, [0.0, 0.0], 0.25, storage.as_mut_slice()).unwrap();
         for k in 0..20 {
             let t = k as f64 * 0.05;
             grid.follow(t, 0.0, &waves, t).unwrap();
             let pose = BodyPose::new(Isometry3::translation(t, -0.1, 0.0), Point3::origin());
-            let mut buffers = scratch.buffers();
-            compute_hydrostatics(&view, &pose, &grid, t, &Fluid::sea_water(), &mut buffers).unwrap();
+            let input = StepInput::new(pose, &grid).time(t);
+            compute(&view, &input, &mut scratch.buffers(), &mut ()).unwrap();
+            let mut pieces = PieceBuffers::new(&view, &mut blocks, &mut submerged, &mut waterline).unwrap();
+            compute(&view, &input, &mut scratch.buffers(), &mut pieces).unwrap();
+            assert!(pieces.counts().submerged() > 0);
+            // Reading them back allocates nothing either.
+            assert_eq!(pieces.submerged().iter().count(), pieces.counts().submerged());
         }
     });
     assert_eq!(count, 0, "height field: the step allocated {count} times");

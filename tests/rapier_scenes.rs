@@ -5,7 +5,7 @@
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Point3, Vector3};
 use hull_core::water::{FlatWater, WaterSurface};
-use hull_core::{Fluid, HydrodynamicParams, OwnedHull, shapes};
+use hull_core::{Fluid, ForceKind, HydrodynamicParams, OwnedHull, shapes};
 use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullRapierError, HullSource, Rudder, SkipReason, Thruster};
 use hull_validation::reference_submerged;
 use rapier3d::prelude::*;
@@ -447,41 +447,40 @@ fn catamaran_floats_at_its_archimedes_draft() {
     let fb = floating.get(h).unwrap();
     assert_eq!(fb.parts().len(), 2);
     // Both hulls carry half the weight.
-    let lifts: Vec<f32> = fb.parts().iter().map(|p| p.last_forces().unwrap().breakdown.hydrostatic.force.y).collect();
+    let lifts: Vec<f32> =
+        fb.parts().iter().map(|p| p.last_forces().unwrap().breakdown[ForceKind::Hydrostatic].force.y).collect();
     assert!((lifts[0] - lifts[1]).abs() < 1e-3 * lifts[0], "{lifts:?}");
 }
 
 #[test]
 fn a_body_without_pieces_moves_as_one_with_them() {
-    // Two identical boats side by side in waves, one with keep_pieces off: the same forces to
-    // f32 rounding at the first update, the same motion to a millimetre after 10 s (rounding
-    // differences grow a little in a chaotic sea, not more), and no pieces for the second.
+    // Two identical boats side by side in waves, one keeping its pieces and one not (the
+    // default): the pieces come from the same pass as the forces, so the forces are the same
+    // bit for bit, and so is the motion after 10 s; only the first has pieces.
     use hull_core::water::{AiryWaves, WaveComponent};
     let water = AiryWaves::new([WaveComponent::new(0.4, 15.0, 0.3, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
     let mut world_a = world_at(60.0);
     let mut world_b = world_at(60.0);
     let (mut floating_a, mut floating_b) = (FloatingBodySet::new(), FloatingBodySet::new());
-    let (body_a, _, _) = wigley_boat(&mut world_a, &mut floating_a, Vector::new(0.0, 0.1, 0.0));
+    let (body_a, handle_a, _) = wigley_boat(&mut world_a, &mut floating_a, Vector::new(0.0, 0.1, 0.0));
     let (body_b, handle_b, _) = wigley_boat(&mut world_b, &mut floating_b, Vector::new(0.0, 0.1, 0.0));
-    floating_b.get_mut(handle_b).unwrap().keep_pieces = false;
+    assert!(!floating_b.get(handle_b).unwrap().keep_pieces, "off by default");
+    floating_a.get_mut(handle_a).unwrap().keep_pieces = true;
     floating_a.update_world(&mut world_a, &water);
     floating_b.update_world(&mut world_b, &water);
-    let (fa, fb) = (floating_a.iter().next().unwrap().1.forces(), floating_b.get(handle_b).unwrap().forces());
-    for ((kind, wa), (_, wb)) in fa.breakdown.kinds().iter().zip(fb.breakdown.kinds()) {
-        let scale = fa.breakdown.hydrostatic.force.norm();
-        assert!((wa.force - wb.force).norm() < 1e-4 * scale, "{kind}: {} vs {}", wa.force, wb.force);
-        assert!((wa.torque - wb.torque).norm() < 1e-4 * scale * 10.0, "{kind}: {} vs {}", wa.torque, wb.torque);
-    }
+    let (fa, fb) = (floating_a.get(handle_a).unwrap().forces(), floating_b.get(handle_b).unwrap().forces());
+    assert_eq!(fa, fb);
     let boat_b = floating_b.get(handle_b).unwrap();
     assert!(boat_b.parts()[0].submerged().is_empty() && boat_b.submerged_triangles_ws().next().is_none());
-    assert!(floating_a.iter().next().unwrap().1.submerged_triangles_ws().next().is_some());
-    assert!((fa.wetted_area - fb.wetted_area).abs() < 1e-4 * fa.wetted_area);
+    let boat_a = floating_a.get(handle_a).unwrap();
+    assert!(boat_a.submerged_triangles_ws().count() > 100);
     world_a.step();
     world_b.step();
     run(&mut world_a, &mut floating_a, &water, 10.0);
     run(&mut world_b, &mut floating_b, &water, 10.0);
     let (pa, pb) = (world_a.bodies[body_a].translation(), world_b.bodies[body_b].translation());
-    assert!((pa - pb).length() < 1e-3, "{pa:?} vs {pb:?}");
+    assert_eq!(pa, pb);
+    assert_eq!(world_a.bodies[body_a].rotation(), world_b.bodies[body_b].rotation());
 }
 
 #[test]

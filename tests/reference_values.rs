@@ -5,7 +5,7 @@ use hull_core::clip::{TriangleCut, cut_triangle};
 use hull_core::hydrostatics::{center_of_pressure, pressure_force};
 use hull_core::nalgebra::{Isometry3, Point3, Vector3};
 use hull_core::water::FlatWater;
-use hull_core::{BodyPose, Fluid, Scratch, shapes};
+use hull_core::{BodyPose, Fluid, Scratch, StepInput, shapes};
 
 fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z)
@@ -49,7 +49,7 @@ fn box_force(size: Vector3<f64>, centre_y: f64) -> Vector3<f64> {
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
     let pose = BodyPose::new(Isometry3::translation(0.0, centre_y, 0.0), Point3::origin());
-    scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(0.0), 0.0, &Fluid::sea_water()).unwrap().force
+    scratch.compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(0.0))).unwrap().force
 }
 
 #[test]
@@ -69,7 +69,7 @@ fn equilibrium_draft(mass: f64, fluid: &Fluid<f64>) -> Option<f64> {
     let mut scratch = Scratch::new(&view);
     let mut lift = |draft: f64| {
         let pose = BodyPose::new(Isometry3::translation(0.0, 0.5 - draft, 0.0), Point3::origin());
-        scratch.compute_hydrostatics(&view, &pose, &FlatWater::new(0.0), 0.0, fluid).unwrap().force.y
+        scratch.compute_with_pieces(&view, &StepInput::new(pose, &FlatWater::new(0.0)).fluid(*fluid)).unwrap().force.y
     };
     let weight = mass * fluid.gravity;
     if lift(1.0 + 1e-9) < weight {

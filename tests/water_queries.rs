@@ -9,7 +9,8 @@ use hull_core::water::{
     WithCurrent,
 };
 use hull_core::{
-    BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Real, Scratch, WaterError, WaterForces, shapes,
+    BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, WaterError, WaterForces,
+    shapes,
 };
 use hull_validation::Rng;
 
@@ -166,7 +167,7 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithoutBounds<W> {
 fn same_bits(a: &WaterForces<f64>, b: &WaterForces<f64>) -> bool {
     let bits = |w: &WaterForces<f64>| {
         let mut v: Vec<u64> = w.force.iter().chain(w.torque.iter()).map(|c| c.to_bits()).collect();
-        for (_, kind) in w.breakdown.kinds() {
+        for (_, kind) in w.breakdown.iter() {
             v.extend(kind.force.iter().chain(kind.torque.iter()).map(|c| c.to_bits()));
         }
         v.extend([w.wetted_area.to_bits(), w.waterline_length.to_bits()]);
@@ -206,22 +207,23 @@ fn skipping_the_blocks_above_the_highest_water_changes_no_bit() {
         let top = view.vertices().iter().map(|v| (pose.position * v).y).fold(f64::MIN, f64::max);
         poses_with_dry_parts += usize::from(top > highest + 0.2);
         let time = 3.0 + 0.05 * step as f64;
-        let grid_with =
-            with_bounds.compute_forces_without_pieces(&view, &pose, &motion, &field, time, 0.05, &fluid, &params);
-        let grid_without = without_bounds.compute_forces_without_pieces(
+        let grid_with = with_bounds.compute(
             &view,
-            &pose,
-            &motion,
-            &WithoutBounds(&field),
-            time,
-            0.05,
-            &fluid,
-            &params,
+            &StepInput::new(pose, &field).time(time).dt(0.05).motion(motion).fluid(fluid).params(params),
+        );
+        let grid_without = without_bounds.compute(
+            &view,
+            &StepInput::new(pose, &WithoutBounds(&field))
+                .time(time)
+                .dt(0.05)
+                .motion(motion)
+                .fluid(fluid)
+                .params(params),
         );
         assert!(same_bits(&grid_with.unwrap(), &grid_without.unwrap()), "grid, step {step}");
-        let a = with_bounds.compute_hydrostatics_without_pieces(&view, &pose, &airy, time, &fluid).unwrap();
+        let a = with_bounds.compute(&view, &StepInput::new(pose, &airy).time(time).fluid(fluid)).unwrap();
         let b = without_bounds
-            .compute_hydrostatics_without_pieces(&view, &pose, &WithoutBounds(&airy), time, &fluid)
+            .compute(&view, &StepInput::new(pose, &WithoutBounds(&airy)).time(time).fluid(fluid))
             .unwrap();
         assert!(same_bits(&a, &b), "airy, step {step}");
     }
@@ -251,7 +253,7 @@ fn a_surface_above_its_own_bounds_is_an_error() {
         LyingBounds(AiryWaves::new([WaveComponent::new(0.3, 10.0, 0.0, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap());
     let pose = BodyPose::new(Isometry3::translation(0.0, 0.0, 0.0), Point3::origin());
     let mut scratch = Scratch::new(&view);
-    let e = scratch.compute_hydrostatics_without_pieces(&view, &pose, &water, 0.0, &fluid).unwrap_err();
+    let e = scratch.compute(&view, &StepInput::new(pose, &water).fluid(fluid)).unwrap_err();
     let StepError::Water(E::AboveElevationBounds { vertex, elevation, highest }) = e else { panic!("{e:?}") };
     assert_eq!(highest, 0.1);
     assert!(elevation > 0.1, "{elevation}");
@@ -259,6 +261,6 @@ fn a_surface_above_its_own_bounds_is_an_error() {
     let first = view.vertices().iter().position(|v| water.elevation(v.x, v.z, 0.0).unwrap() > 0.1);
     assert_eq!(Some(vertex), first);
     assert!(e.to_string().contains("elevation_bounds"), "{e}");
-    // The steps with pieces do not use the bounds: they answer.
-    assert!(scratch.compute_hydrostatics(&view, &pose, &water, 0.0, &fluid).is_ok());
+    // One pass: keeping the pieces trusts the bounds too, and says so the same way.
+    assert_eq!(scratch.compute_with_pieces(&view, &StepInput::new(pose, &water).fluid(fluid)).unwrap_err(), e);
 }

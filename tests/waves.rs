@@ -8,7 +8,7 @@ use hull_core::water::{
     AiryWaves, EdgePolicy, FlatWater, GerstnerWaves, HeightField, SeaState, Spectrum, WaterSurface, WaveComponent,
     WithCurrent,
 };
-use hull_core::{BodyPose, Fluid, OwnedHull, Scratch, WaterError, WaterForces, shapes};
+use hull_core::{BodyPose, Fluid, OwnedHull, Scratch, StepInput, WaterError, WaterForces, shapes};
 use hull_validation::Rng;
 
 const G: f64 = 9.81;
@@ -28,7 +28,7 @@ fn step<W: WaterSurface<f64>>(
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
     let out = scratch
-        .compute_hydrostatics(&view, &BodyPose::new(pose, Point3::origin()), water, t, &Fluid::sea_water())
+        .compute_with_pieces(&view, &StepInput::new(BodyPose::new(pose, Point3::origin()), water).time(t))
         .unwrap();
     (out, scratch)
 }
@@ -69,11 +69,11 @@ fn pieces_lie_below_the_interpolated_surface() {
             Vector3::new(rng.range(-20.0, 20.0), rng.range(-0.5, 0.3), rng.range(-20.0, 20.0)).into(),
             UnitQuaternion::from_euler_angles(rng.range(-0.5, 0.5), rng.range(-3.0, 3.0), rng.range(-0.2, 0.2)),
         );
-        let (out, scratch) = step(&hull, pose, &waves, rng.range(0.0, 10.0));
+        let (_, scratch) = step(&hull, pose, &waves, rng.range(0.0, 10.0));
         let view = hull.as_hull();
         let rotation = pose.rotation;
         let rel: Vec<Vector3<f64>> = view.vertices().iter().map(|v| rotation * v.coords).collect();
-        for piece in scratch.submerged() {
+        for piece in scratch.submerged(&view).unwrap() {
             let tri = view.triangles()[piece.source as usize].map(|i| i as usize);
             let [a, b, c] = tri.map(|i| rel[i]);
             let hs = tri.map(|i| scratch.heights()[i]);
@@ -89,7 +89,7 @@ fn pieces_lie_below_the_interpolated_surface() {
                 assert!((depth + h).abs() <= 1e-9, "depth {depth} vs interpolated {}", -h);
             }
         }
-        assert!(out.submerged_count > 0);
+        assert!(scratch.piece_counts().submerged() > 0);
     }
 }
 
@@ -288,12 +288,12 @@ fn height_field_following_the_body_matches_the_waves_it_samples() {
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
     let err =
-        scratch.compute_hydrostatics(&view, &BodyPose::new(away, Point3::origin()), &grid, 3.0, &Fluid::sea_water());
+        scratch.compute_with_pieces(&view, &StepInput::new(BodyPose::new(away, Point3::origin()), &grid).time(3.0));
     assert!(matches!(err, Err(hull_core::StepError::Water(WaterError::OutsideHeightField { .. }))), "{err:?}");
     let clamped = grid.with_edge_policy(EdgePolicy::Clamp);
     assert!(
         scratch
-            .compute_hydrostatics(&view, &BodyPose::new(away, Point3::origin()), &clamped, 3.0, &Fluid::sea_water())
+            .compute_with_pieces(&view, &StepInput::new(BodyPose::new(away, Point3::origin()), &clamped).time(3.0))
             .is_ok()
     );
 }
@@ -321,12 +321,16 @@ fn f32_agrees_with_f64_in_waves_and_on_a_height_field() {
     let mut s32 = Scratch::new(&hull32.as_hull());
     for (a, b) in [
         (
-            s64.compute_hydrostatics(&hull64.as_hull(), &pose64, &waves64, 1.0, &fluid64).unwrap(),
-            s32.compute_hydrostatics(&hull32.as_hull(), &pose32, &waves32, 1.0, &fluid32).unwrap(),
+            s64.compute_with_pieces(&hull64.as_hull(), &StepInput::new(pose64, &waves64).time(1.0).fluid(fluid64))
+                .unwrap(),
+            s32.compute_with_pieces(&hull32.as_hull(), &StepInput::new(pose32, &waves32).time(1.0).fluid(fluid32))
+                .unwrap(),
         ),
         (
-            s64.compute_hydrostatics(&hull64.as_hull(), &pose64, &grid64, 1.0, &fluid64).unwrap(),
-            s32.compute_hydrostatics(&hull32.as_hull(), &pose32, &grid32, 1.0, &fluid32).unwrap(),
+            s64.compute_with_pieces(&hull64.as_hull(), &StepInput::new(pose64, &grid64).time(1.0).fluid(fluid64))
+                .unwrap(),
+            s32.compute_with_pieces(&hull32.as_hull(), &StepInput::new(pose32, &grid32).time(1.0).fluid(fluid32))
+                .unwrap(),
         ),
     ] {
         // Single precision over ~3000 triangles: a few 1e-6 of the force scale.

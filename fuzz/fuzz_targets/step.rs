@@ -2,13 +2,13 @@
 //! hydrodynamic coefficients (NaN, infinities, huge and tiny values), on hulls from a menu
 //! (closed, open, inverted, with degenerate and duplicate triangles) or from the bytes.
 //! Invariants: no panic; a success has finite outputs, counts within their bounds and a
-//! wetted area no larger than the hull's.
+//! wetted area no larger than the hull's; a sink that takes the pieces changes no bit of
+//! the forces.
 #![no_main]
 
-use hull_core::hydrodynamics::{AirResistance, Damping, FacePressure, Slamming, ViscousResistance};
 use hull_core::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use hull_core::water::{AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent};
-use hull_core::{BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Scratch, shapes};
+use hull_core::{BodyMotion, BodyPose, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput, shapes};
 use hull_fuzz::{Input, accept};
 use libfuzzer_sys::fuzz_target;
 
@@ -44,44 +44,25 @@ fn hull(input: &mut Input<'_>) -> Option<OwnedHull<f64>> {
     }
 }
 
-fn pressure(input: &mut Input<'_>) -> Option<FacePressure<f64>> {
-    input.bool().then(|| FacePressure {
-        linear: input.f64(),
-        quadratic: input.f64(),
-        reference_speed: input.f64(),
-        falloff: input.f64(),
-    })
-}
-
+/// The terms by kind: each hydrodynamic kind on or off, and each coefficient it has from the
+/// bytes (so a kind added to hull-core is fuzzed here without an edit).
 fn params(input: &mut Input<'_>) -> HydrodynamicParams<f64> {
     if input.bool() {
         return HydrodynamicParams::default();
     }
-    HydrodynamicParams {
-        damping: input.bool().then(|| Damping {
-            linear: input.f64(),
-            linear_quadratic: input.f64(),
-            angular: input.f64(),
-            angular_quadratic: input.f64(),
-        }),
-        viscous: input.bool().then(|| ViscousResistance {
-            kinematic_viscosity: input.f64(),
-            form_factor: input.f64(),
-            min_reynolds: input.f64(),
-        }),
-        pressure_drag: pressure(input),
-        suction: pressure(input),
-        slamming: input.bool().then(|| Slamming {
-            max_acceleration: input.f64(),
-            power: input.f64(),
-            stopping_time: input.f64(),
-        }),
-        air: input.bool().then(|| AirResistance {
-            density: input.f64(),
-            coefficient: input.f64(),
-            wind: input.vector(),
-        }),
+    let mut params = HydrodynamicParams::none();
+    for kind in ForceKind::ALL.into_iter().filter(|k| k.is_hydrodynamic()) {
+        if input.bool() {
+            for name in HydrodynamicParams::<f64>::coefficient_names(kind) {
+                params.set_coefficient(kind, name, input.f64()).expect("a listed coefficient");
+            }
+        }
     }
+    // The one vector coefficient.
+    if let Some(air) = &mut params.air {
+        air.wind = input.vector();
+    }
+    params
 }
 
 fn run<W: WaterSurface<f64>>(input: &mut Input<'_>, hull: &OwnedHull<f64>, water: &W) {
@@ -102,11 +83,17 @@ fn run<W: WaterSurface<f64>>(input: &mut Input<'_>, hull: &OwnedHull<f64>, water
         // rounding of ε r² with r the largest distance from it.
         let reach = view.vertices().iter().map(|v| (v - pose.center_of_mass).norm()).fold(0.0, f64::max);
         let slack = 16.0 * f64::EPSILON * reach * reach * triangles as f64;
-        let hydrostatic = scratch.compute_hydrostatics(&view, &pose, water, time, &fluid);
-        accept(&hydrostatic, triangles, slack);
-        let all = scratch.compute_forces(&view, &pose, &motion, water, time, dt, &fluid, &params);
-        if accept(&all, triangles, slack) {
-            assert!(scratch.submerged().iter().all(|p| p.points.iter().all(|c| c.iter().all(|x| x.is_finite()))));
+        let hydrostatic = StepInput::new(pose, water).time(time).fluid(fluid);
+        accept(&scratch.compute_with_pieces(&view, &hydrostatic), slack);
+        let every = hydrostatic.motion(motion).dt(dt).params(params);
+        // The same step without pieces, from the same slamming history: the same bits.
+        let mut twin = scratch.clone();
+        let all = scratch.compute_with_pieces(&view, &every);
+        assert_eq!(all, twin.compute(&view, &every), "a sink changed the forces");
+        if accept(&all, slack) {
+            let pieces = scratch.submerged(&view).expect("the pieces of this hull");
+            assert!(pieces.len() <= 2 * triangles && scratch.waterline().len() <= triangles);
+            assert!(pieces.iter().all(|p| p.points.iter().all(|c| c.iter().all(|x| x.is_finite()))));
         }
         if input.bool() {
             scratch.reset_history();

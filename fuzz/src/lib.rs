@@ -64,12 +64,12 @@ impl<'a> Input<'a> {
     }
 }
 
-/// What every successful step must satisfy: finite outputs, counts within the buffers'
-/// bounds, and a wetted area no larger than the hull's up to `area_slack` (m²: the rounding
-/// of points taken relative to a centre of mass that may be far from the hull).
-pub fn check_step(out: &WaterForces<f64>, triangles: usize, area_slack: f64) {
-    let kinds = out.breakdown.kinds();
-    for (kind, w) in kinds {
+/// What every successful step must satisfy: finite outputs and a wetted area no larger than
+/// the hull's up to `area_slack` (m²: the rounding of points taken relative to a centre of
+/// mass that may be far from the hull). Every kind of [`hull_core::ForceKind::ALL`] is
+/// checked.
+pub fn check_step(out: &WaterForces<f64>, area_slack: f64) {
+    for (kind, w) in out.breakdown.iter() {
         assert!(w.force.iter().chain(w.torque.iter()).all(|x| x.is_finite()), "{kind} not finite: {w:?}");
     }
     assert!(out.force.iter().chain(out.torque.iter()).all(|x| x.is_finite()));
@@ -81,15 +81,13 @@ pub fn check_step(out: &WaterForces<f64>, triangles: usize, area_slack: f64) {
         out.wetted_area,
         out.hull_area
     );
-    assert!(out.submerged_count <= 2 * triangles);
-    assert!(out.waterline_count <= triangles);
 }
 
 /// A step error is fine; a panic is not. Returns whether the step succeeded.
-pub fn accept(result: &Result<WaterForces<f64>, StepError>, triangles: usize, area_slack: f64) -> bool {
+pub fn accept(result: &Result<WaterForces<f64>, StepError>, area_slack: f64) -> bool {
     match result {
         Ok(out) => {
-            check_step(out, triangles, area_slack);
+            check_step(out, area_slack);
             true
         }
         Err(e) => {

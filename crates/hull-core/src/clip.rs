@@ -206,57 +206,6 @@ fn two_below<T: Real>(p: [Vector3<T>; 3], h: [T; 3], [hi, a, b]: [usize; 3], sou
     }
 }
 
-/// Cuts every hull triangle: the cutting stage alone, for callers who want the wetted
-/// geometry without forces.
-///
-/// `points` and `heights` are per hull vertex (any frame; the pieces come out in that
-/// frame). Writes the submerged triangles to the front of `submerged` and the waterline
-/// segments to the front of `waterline` and returns how many of each. Errors before
-/// writing anything when a buffer is smaller than [`submerged_capacity`] or
-/// [`waterline_capacity`] of `triangles.len()`, or shorter than the vertex count.
-///
-/// The indices must be in range for `points` (as [`Hull::new`](crate::Hull::new) checks);
-/// an out-of-range index is reported as a too-small `points` buffer.
-pub fn cut_hull<T: Real>(
-    triangles: &[[u32; 3]],
-    points: &[Vector3<T>],
-    heights: &[T],
-    submerged: &mut [SubmergedTriangle<T>],
-    waterline: &mut [WaterlineSegment<T>],
-) -> Result<(usize, usize), StepError> {
-    check_len(BufferKind::Submerged, submerged.len(), submerged_capacity(triangles.len()))?;
-    check_len(BufferKind::Waterline, waterline.len(), waterline_capacity(triangles.len()))?;
-    let max_index = triangles.iter().flatten().copied().max().map_or(0, |m| m as usize + 1);
-    check_len(BufferKind::PointsRelative, points.len(), max_index)?;
-    check_len(BufferKind::Heights, heights.len(), max_index)?;
-    let (mut n_sub, mut n_wl) = (0, 0);
-    for (t, tri) in triangles.iter().enumerate() {
-        let [i, j, k] = tri.map(|v| v as usize);
-        let cut = cut_triangle([points[i], points[j], points[k]], [heights[i], heights[j], heights[k]], t as u32);
-        match cut {
-            TriangleCut::Dry => {}
-            TriangleCut::Submerged(piece) => {
-                submerged[n_sub] = piece;
-                n_sub += 1;
-            }
-            TriangleCut::OneBelow { piece, waterline: segment } => {
-                submerged[n_sub] = piece;
-                waterline[n_wl] = segment;
-                n_sub += 1;
-                n_wl += 1;
-            }
-            TriangleCut::TwoBelow { pieces, waterline: segment } => {
-                submerged[n_sub] = pieces[0];
-                submerged[n_sub + 1] = pieces[1];
-                waterline[n_wl] = segment;
-                n_sub += 2;
-                n_wl += 1;
-            }
-        }
-    }
-    Ok((n_sub, n_wl))
-}
-
 #[inline]
 pub(crate) fn check_len(buffer: BufferKind, got: usize, needed: usize) -> Result<(), StepError> {
     if got < needed { Err(StepError::BufferTooSmall { buffer, needed, got }) } else { Ok(()) }
@@ -330,17 +279,5 @@ mod tests {
                 _ => assert!(matches!(cut, TriangleCut::TwoBelow { .. })),
             }
         }
-    }
-
-    #[test]
-    fn too_small_buffer_is_an_error_and_writes_nothing() {
-        let tris = [[0u32, 1, 2]];
-        let pts = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
-        let hs = [-1.0, -1.0, -1.0];
-        let mut sub = [SubmergedTriangle::default(); 1];
-        let mut wl = [WaterlineSegment::default(); 1];
-        let err = cut_hull(&tris, &pts, &hs, &mut sub, &mut wl).unwrap_err();
-        assert_eq!(err, StepError::BufferTooSmall { buffer: BufferKind::Submerged, needed: 2, got: 1 });
-        assert_eq!(sub[0], SubmergedTriangle::default());
     }
 }

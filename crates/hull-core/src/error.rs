@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use crate::forces::ForceKind;
+
 /// A hull mesh that cannot be used, or fails a check the caller asked for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -147,7 +149,7 @@ pub enum WaterError {
     },
     /// The surface answered an elevation above the highest of its own
     /// [`WaterSurface::elevation_bounds`](crate::water::WaterSurface::elevation_bounds), which
-    /// the steps without pieces rely on to skip dry blocks.
+    /// the step relies on to skip dry blocks.
     AboveElevationBounds {
         /// The hull vertex queried.
         vertex: usize,
@@ -189,20 +191,22 @@ impl core::error::Error for WaterError {}
 pub enum BufferKind {
     /// World-space vertex positions (one per hull vertex).
     PointsWorld,
-    /// Vertex positions relative to the centre of mass (one per hull vertex).
-    PointsRelative,
     /// Vertex heights above the water (one per hull vertex).
     Heights,
-    /// Submerged triangles (two per hull triangle).
+    /// Submerged triangles (two per hull triangle): the pieces cut from the triangles the
+    /// surface crosses.
     Submerged,
+    /// Blocks of triangles submerged whole ([`PieceBlock`](crate::pieces::PieceBlock)), one
+    /// per triangle block of the hull.
+    PieceBlocks,
     /// Waterline segments (one per hull triangle).
     Waterline,
     /// Slamming history: the previous swept-volume rate of each hull triangle.
     PreviousFlux,
     /// The water's velocity at the vertices (one per hull vertex, when it is needed).
     WaterVelocities,
-    /// The hull's triangle blocks for the step without pieces
-    /// ([`body_lanes::block_count`](crate::body_lanes::block_count) of them).
+    /// The hull's triangle blocks, which the step reads
+    /// ([`blocks::block_count`](crate::blocks::block_count) of them).
     TriangleBlocks,
 }
 
@@ -210,9 +214,9 @@ impl fmt::Display for BufferKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Self::PointsWorld => "world points",
-            Self::PointsRelative => "relative points",
             Self::Heights => "heights",
             Self::Submerged => "submerged triangles",
+            Self::PieceBlocks => "piece blocks",
             Self::Waterline => "waterline segments",
             Self::PreviousFlux => "previous flux",
             Self::WaterVelocities => "water velocities",
@@ -266,10 +270,22 @@ pub enum StepError {
     /// The result overflowed to a non-finite value (coordinates or densities so large that
     /// the pressure integral does not fit the scalar type).
     NonFiniteResult,
-    /// The step without pieces needs the hull's triangle blocks, and this hull was built
-    /// without them ([`Hull::with_lanes`](crate::Hull::with_lanes), or use
+    /// The step needs the hull's triangle blocks, and this hull was built without them
+    /// ([`Hull::with_lanes`](crate::Hull::with_lanes), or use
     /// [`OwnedHull`](crate::OwnedHull), which has them).
     NoTriangleBlocks,
+    /// Pieces kept for one hull stepped with, or read back through, another
+    /// ([`PieceBuffers`](crate::PieceBuffers), [`Scratch::submerged`](crate::Scratch::submerged)):
+    /// the triangles submerged whole are read from the hull's blocks.
+    PiecesOfAnotherHull,
+    /// A coefficient asked for by name that the force kind does not have
+    /// ([`HydrodynamicParams::set_coefficient`](crate::HydrodynamicParams::set_coefficient)).
+    UnknownCoefficient {
+        /// The kind asked.
+        kind: ForceKind,
+        /// The coefficients it has.
+        names: &'static [&'static str],
+    },
 }
 
 impl fmt::Display for StepError {
@@ -300,8 +316,21 @@ impl fmt::Display for StepError {
             Self::NonFiniteResult => write!(f, "water force overflowed to a non-finite value"),
             Self::NoTriangleBlocks => write!(
                 f,
-                "the step without pieces needs the hull's triangle blocks: build it with Hull::with_lanes or as an OwnedHull"
+                "the step needs the hull's triangle blocks: build it with Hull::with_lanes or as an OwnedHull"
             ),
+            Self::PiecesOfAnotherHull => {
+                write!(f, "these pieces belong to another hull: step and read them with the hull they were made for")
+            }
+            Self::UnknownCoefficient { kind, names } => {
+                write!(f, "force kind `{kind}` has no coefficient by that name; its coefficients are: ")?;
+                if names.is_empty() {
+                    return f.write_str("none");
+                }
+                for (i, name) in names.iter().enumerate() {
+                    write!(f, "{}{name}", if i > 0 { ", " } else { "" })?;
+                }
+                Ok(())
+            }
         }
     }
 }

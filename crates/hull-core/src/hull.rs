@@ -14,7 +14,7 @@
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::Real;
-use crate::body_lanes::{self, TriangleBlock};
+use crate::blocks::{self, TriangleBlock};
 use crate::error::{MeshError, StepError};
 
 /// The hull's own geometry, computed once when it is built.
@@ -61,7 +61,7 @@ pub struct Hull<'a, T: nalgebra::Scalar> {
     vertices: &'a [Point3<T>],
     triangles: &'a [[u32; 3]],
     properties: HullProperties<T>,
-    /// The triangles in body-frame blocks for the step without pieces, built from these
+    /// The triangles in body-frame blocks for the step, built from these
     /// vertices and triangles (so they cannot disagree).
     lanes: Option<&'a [TriangleBlock<T>]>,
 }
@@ -113,8 +113,7 @@ impl<'a, T: Real> Hull<'a, T> {
         Ok(Self { vertices, triangles, properties, lanes: None })
     }
 
-    /// The hull with its triangle blocks, which the step without pieces
-    /// ([`compute_hydrostatics_without_pieces`](crate::step::compute_hydrostatics_without_pieces))
+    /// The hull with its triangle blocks, which the step ([`compute`](crate::compute))
     /// reads: `storage` (at least [`Hull::block_count`] long) is filled from the mesh here
     /// and borrowed from then on, so it always describes this mesh. 84 bytes per triangle in
     /// `f32`, 151 in `f64`; allocates nothing; sorts the triangles into Z-order in place (a
@@ -124,9 +123,9 @@ impl<'a, T: Real> Hull<'a, T> {
     ///
     /// Errors: [`StepError::BufferTooSmall`] naming [`BufferKind::TriangleBlocks`](crate::BufferKind::TriangleBlocks).
     pub fn with_lanes(self, storage: &'a mut [TriangleBlock<T>]) -> Result<Self, StepError> {
-        body_lanes::check_storage(storage, self.triangles.len())?;
+        blocks::check_storage(storage, self.triangles.len())?;
         let blocks = &mut storage[..self.block_count()];
-        body_lanes::fill_blocks(self.vertices, self.triangles, &self.properties.centroid, blocks);
+        blocks::fill_blocks(self.vertices, self.triangles, &self.properties.centroid, blocks);
         Ok(Self { lanes: Some(blocks), ..self })
     }
 }
@@ -151,10 +150,10 @@ impl<'a, T: Real> Hull<'a, T> {
         &self.properties
     }
 
-    /// Triangle blocks the hull needs for the step without pieces: `⌈triangles / 8⌉`.
+    /// Triangle blocks the hull needs for the step: `⌈triangles / 8⌉`.
     #[inline]
     pub fn block_count(&self) -> usize {
-        body_lanes::block_count(self.triangles.len())
+        blocks::block_count(self.triangles.len())
     }
 
     /// The triangle blocks, if the hull was built with them ([`Hull::with_lanes`],
@@ -387,8 +386,8 @@ impl<T: Real> OwnedHull<T> {
         triangles: alloc::vec::Vec<[u32; 3]>,
         properties: HullProperties<T>,
     ) -> Self {
-        let mut lanes = alloc::vec![TriangleBlock::empty(); body_lanes::block_count(triangles.len())];
-        body_lanes::fill_blocks_sorted(&vertices, &triangles, &properties.centroid, &mut lanes);
+        let mut lanes = alloc::vec![TriangleBlock::empty(); blocks::block_count(triangles.len())];
+        blocks::fill_blocks_sorted(&vertices, &triangles, &properties.centroid, &mut lanes);
         Self { vertices, triangles, properties, lanes }
     }
 

@@ -51,10 +51,11 @@
 use nalgebra::Vector3;
 
 use crate::Real;
-use crate::body_lanes::TriangleBlock;
+use crate::blocks::TriangleBlock;
 use crate::error::StepError;
-use crate::hydrostatics::{CutTriangle, CutTriangles, LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
-use crate::step::Wrench;
+use crate::forces::{ForceKind, Wrench};
+use crate::lanes::{CutTriangle, CutTriangles, LANES, LaneEntry, LaneKind, SubmergedLanes, sum_lanes};
+use crate::pass::PassVisitor;
 
 /// The seed paper's stabiliser: linear and quadratic damping of the body's translation and
 /// rotation, scaled by the submerged-area ratio `r`.
@@ -216,12 +217,21 @@ impl<T: Real> HydrodynamicParams<T> {
         Self { damping: None, viscous: None, pressure_drag: None, suction: None, slamming: None, air: None }
     }
 
-    /// Whether any term needs the per-triangle pass (all but damping do).
+    /// Every term on: [`HydrodynamicParams::default`]'s, and damping with zero coefficients
+    /// (so it acts only once they are set). The coefficients a term gets when it is switched
+    /// on by kind ([`HydrodynamicParams::set_on`]).
+    pub fn every_term() -> Self {
+        let zero = T::zero();
+        let damping = Damping { linear: zero, linear_quadratic: zero, angular: zero, angular_quadratic: zero };
+        Self { damping: Some(damping), ..Self::default() }
+    }
+
     /// Whether a term uses the water's velocity at the pieces (all but damping and air).
     pub(crate) fn needs_water_velocity(&self) -> bool {
         self.viscous.is_some() || self.pressure_drag.is_some() || self.suction.is_some() || self.slamming.is_some()
     }
 
+    /// Whether any term needs the per-triangle pass (all but damping do).
     pub(crate) fn needs_pass(&self) -> bool {
         self.viscous.is_some()
             || self.pressure_drag.is_some()
@@ -269,54 +279,104 @@ impl<T: Real> HydrodynamicParams<T> {
     }
 }
 
-/// The force and torque of each kind; they add up to the total.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForceBreakdown<T: nalgebra::Scalar> {
-    /// Hydrostatic pressure (buoyancy).
-    pub hydrostatic: Wrench<T>,
-    /// The stabiliser.
-    pub damping: Wrench<T>,
-    /// Skin friction.
-    pub viscous: Wrench<T>,
-    /// Pressure drag on faces moving into the water.
-    pub pressure_drag: Wrench<T>,
-    /// Suction on faces moving away from the water.
-    pub suction: Wrench<T>,
-    /// Slamming.
-    pub slamming: Wrench<T>,
-    /// Air resistance on the dry part.
-    pub air: Wrench<T>,
+/// The hydrodynamic terms by [`ForceKind`], generated from one list: each kind, its field
+/// of [`HydrodynamicParams`], its parameter struct and that struct's scalar coefficients
+/// (then, after `;`, its vector ones). Adapters (Python's `Params`, parameter copies between
+/// scalars) go through these functions, so a term added to the list reaches them.
+macro_rules! hydrodynamic_terms {
+    ($($kind:ident => $field:ident: $term:ident { $($coefficient:ident),+ $(; $($vector:ident),+)? })+) => {
+        /// ## Terms by kind
+        impl<T: Real> HydrodynamicParams<T> {
+            /// The names of `kind`'s scalar coefficients (its parameter struct's fields), in
+            /// order; none for [`ForceKind::Hydrostatic`], which has no parameters.
+            pub fn coefficient_names(kind: ForceKind) -> &'static [&'static str] {
+                match kind {
+                    $(ForceKind::$kind => &[$(stringify!($coefficient)),+],)+
+                    ForceKind::Hydrostatic => &[],
+                }
+            }
+
+            /// Whether `kind` acts (the hydrostatic pressure always does).
+            pub fn is_on(&self, kind: ForceKind) -> bool {
+                match kind {
+                    $(ForceKind::$kind => self.$field.is_some(),)+
+                    ForceKind::Hydrostatic => true,
+                }
+            }
+
+            /// Switches `kind` on (keeping its coefficients if it is on already, else with
+            /// those of [`HydrodynamicParams::every_term`]) or off. The hydrostatic pressure
+            /// cannot be switched off: nothing changes for it.
+            pub fn set_on(&mut self, kind: ForceKind, on: bool) {
+                match kind {
+                    $(ForceKind::$kind => {
+                        self.$field = if on { self.$field.or(Self::every_term().$field) } else { None }
+                    })+
+                    ForceKind::Hydrostatic => {}
+                }
+            }
+
+            /// `kind`'s coefficient `name`, if the term is on and has it.
+            pub fn coefficient(&self, kind: ForceKind, name: &str) -> Option<T> {
+                match kind {
+                    $(ForceKind::$kind => {
+                        let term = self.$field.as_ref()?;
+                        match name {
+                            $(stringify!($coefficient) => Some(term.$coefficient),)+
+                            _ => None,
+                        }
+                    })+
+                    ForceKind::Hydrostatic => None,
+                }
+            }
+
+            /// Sets `kind`'s coefficient `name` to `value`, switching the term on first
+            /// ([`HydrodynamicParams::set_on`]) if it is off. Nothing is checked here but the
+            /// name: [`HydrodynamicParams::validate`] checks values.
+            ///
+            /// Errors: [`StepError::UnknownCoefficient`] when `kind` has no such coefficient
+            /// (nothing changes).
+            pub fn set_coefficient(&mut self, kind: ForceKind, name: &str, value: T) -> Result<(), StepError> {
+                let names = Self::coefficient_names(kind);
+                if !names.contains(&name) {
+                    return Err(StepError::UnknownCoefficient { kind, names });
+                }
+                self.set_on(kind, true);
+                match kind {
+                    $(ForceKind::$kind => {
+                        if let Some(term) = &mut self.$field {
+                            match name {
+                                $(stringify!($coefficient) => term.$coefficient = value,)+
+                                _ => {}
+                            }
+                        }
+                    })+
+                    ForceKind::Hydrostatic => {}
+                }
+                Ok(())
+            }
+
+            /// The same parameters in another scalar (rounded to nearest for `f32`).
+            pub fn cast<U: Real>(&self) -> HydrodynamicParams<U> {
+                let c = |x: T| U::lit(x.to_f64());
+                HydrodynamicParams {
+                    $($field: self.$field.map(|t| $term {
+                        $($coefficient: c(t.$coefficient),)+
+                        $($($vector: t.$vector.map(c),)+)?
+                    }),)+
+                }
+            }
+        }
+    };
 }
 
-impl<T: Real> ForceBreakdown<T> {
-    /// Every kind zero.
-    pub fn zero() -> Self {
-        let z = Wrench::zero();
-        Self { hydrostatic: z, damping: z, viscous: z, pressure_drag: z, suction: z, slamming: z, air: z }
-    }
-
-    /// The kinds with their names, in a fixed order.
-    pub fn kinds(&self) -> [(&'static str, Wrench<T>); 7] {
-        [
-            ("hydrostatic", self.hydrostatic),
-            ("damping", self.damping),
-            ("viscous", self.viscous),
-            ("pressure_drag", self.pressure_drag),
-            ("suction", self.suction),
-            ("slamming", self.slamming),
-            ("air", self.air),
-        ]
-    }
-
-    /// The sum of every kind.
-    pub fn total(&self) -> Wrench<T> {
-        let mut total = Wrench::zero();
-        for (_, w) in self.kinds() {
-            total.force += w.force;
-            total.torque += w.torque;
-        }
-        total
-    }
+hydrodynamic_terms! {
+    Damping => damping: Damping { linear, linear_quadratic, angular, angular_quadratic }
+    Viscous => viscous: ViscousResistance { kinematic_viscosity, form_factor, min_reynolds }
+    PressureDrag => pressure_drag: PressureDrag { linear, quadratic, falloff, reference_speed }
+    Suction => suction: Suction { linear, quadratic, falloff, reference_speed }
+    Slamming => slamming: Slamming { max_acceleration, power, stopping_time }
+    Air => air: AirResistance { density, coefficient; wind }
 }
 
 /// The motion of a body: its velocity and mass, as the hydrodynamic terms need them.
@@ -444,9 +504,6 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     params: &'a HydrodynamicParams<T>,
     hull_area: T,
     previous_flux: &'a mut [T],
-    /// The hull's vertices relative to G (the pass's corners); empty in the step without
-    /// pieces, whose batches carry their cut triangles' corners.
-    points: &'a [Vector3<T>],
     /// Per vertex only when a term uses it (the solver builds it so).
     water_velocity: WaterVelocity<'a, T>,
     /// Unit direction of the relative flow at G and its speed, for the Reynolds length.
@@ -480,21 +537,16 @@ type Box3Lanes<T> = [[[T; LANES]; 6]; 3];
 
 /// The water's velocity at `point` (relative to G) on the hull triangle with vertex indices
 /// `vertices` and corners `[a, b, c]` (relative to G): the barycentric interpolation of the
-/// corners' velocities (their mean for a triangle submerged whole, whose centroid is the
-/// point, and for a degenerate triangle).
+/// corners' velocities (their mean for a degenerate triangle).
 #[inline(always)]
 fn interpolate<T: Real>(
     [a, b, c]: [Vector3<T>; 3],
     velocities: &[Vector3<T>],
     vertices: [usize; 3],
-    kind: LaneKind,
     point: &Vector3<T>,
 ) -> Vector3<T> {
     let [ua, ub, uc] = vertices.map(|i| velocities[i]);
     let mean = (ua + ub + uc) / T::lit(3.0);
-    if kind == LaneKind::Whole {
-        return mean;
-    }
     let (e1, e2, q) = (b - a, c - a, point - a);
     let (g11, g12, g22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
     // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean.
@@ -607,7 +659,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         params: &'a HydrodynamicParams<T>,
         hull_area: T,
         previous_flux: &'a mut [T],
-        points: &'a [Vector3<T>],
         water_velocity: WaterVelocity<'a, T>,
         relative_velocity: Vector3<T>,
     ) -> Self {
@@ -629,7 +680,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             params,
             hull_area,
             previous_flux,
-            points,
             water_velocity,
             flow_direction,
             flow_extent: [[T::max_value().unwrap_or(zero); LANES], [T::min_value().unwrap_or(zero); LANES]],
@@ -646,26 +696,25 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// A batch of submerged pieces, [`LANES`] at a time, as the hot loop gathered and summed
-    /// them (`lanes`: their corners and area vectors; `entries`: what each lane is, the
-    /// first `count` valid; the other lanes are zero and add nothing).
+    /// A batch of pieces cut from the hull triangles the surface crosses, [`LANES`] at a
+    /// time, as the pass gathered and summed them (`lanes`: their corners and area vectors;
+    /// `entries`: what each lane is, the first `count` valid; the other lanes are zero and
+    /// add nothing), with their hull triangles (`cut_triangles`).
     ///
     /// The per-piece terms are [`Self::batch_terms`]'s. The water's velocity at a piece's
-    /// centroid is the barycentric interpolation of the hull triangle's corners (for a
-    /// triangle submerged whole, their mean). Then, per entry, the slamming history: a
-    /// triangle submerged whole is its own single piece; the pieces of a cut triangle are
-    /// summed until its last one ([`Self::end_cut_triangle`]).
+    /// centroid is the barycentric interpolation of the hull triangle's corners. Then the
+    /// pieces of a cut triangle are summed until its last one ([`Self::end_cut_triangle`]:
+    /// its slamming and the air on its dry part).
     ///
-    /// Not inlined: inside the block pass the compiler vectorises less of it (the every-force
-    /// step without pieces took 161 instead of 145 instructions per triangle, by
-    /// `scripts/bench-guard`; with pieces 225 instead of 205). A call per eight pieces.
+    /// Not inlined: inside the pass the compiler vectorises less of it. A call per eight
+    /// pieces.
     #[inline(never)]
     pub(crate) fn submerged_batch(
         &mut self,
         lanes: &SubmergedLanes<T>,
         entries: &[LaneEntry; LANES],
         count: usize,
-        cut_triangles: Option<&CutTriangles<T>>,
+        cut_triangles: &CutTriangles<T>,
     ) {
         let (corners, area_vectors) = (lanes.corners(), &lanes.area_vectors);
         let (zero, one) = (T::zero(), T::one());
@@ -680,54 +729,25 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             WaterVelocity::PerVertex(velocities) => {
                 for (l, entry) in entries.iter().enumerate().take(count) {
                     let at = Vector3::new(g[0][l], g[1][l], g[2][l]);
-                    let corners = match cut_triangles {
-                        Some(carried) => carried[l].corners,
-                        None => entry.vertices.map(|i| self.points[i]),
-                    };
-                    let u = interpolate(corners, velocities, entry.vertices, entry.kind, &at);
+                    let u = interpolate(cut_triangles[l].corners, velocities, entry.vertices, &at);
                     (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
                 }
             }
         }
         let mask: [T; LANES] = core::array::from_fn(|l| if l < count { one } else { zero });
         let k = self.batch_terms::<false>(corners, area_vectors, None, &mask, &g, &water);
-        // A triangle submerged whole is its own single piece (and has no dry part for the
-        // wind): its history is swapped here, and it slams only where its flux grew, at a
-        // speed into the water; the few that do are found in lanes (NaN, no history, compares
-        // false) and go through the scalar formula.
-        let slamming = self.params.slamming.is_some();
-        let mut pieces = false;
-        let mut previous = [T::lit(f64::NAN); LANES];
-        for (l, entry) in entries.iter().enumerate().take(count) {
-            match entry.kind {
-                LaneKind::Whole if slamming => {
-                    previous[l] = core::mem::replace(&mut self.previous_flux[entry.triangle], k.flux[l]);
-                }
-                LaneKind::Piece | LaneKind::LastPiece => pieces = true,
-                _ => {}
-            }
-        }
-        if slamming {
-            self.slam_lanes(&k, &g, &previous);
-        }
-        if !pieces || (!slamming && self.wind.is_none()) {
+        if self.params.slamming.is_none() && self.wind.is_none() {
             return;
         }
         // The pieces of cut triangles: summed until the triangle's last one.
         for (l, entry) in entries.iter().enumerate().take(count) {
-            if matches!(entry.kind, LaneKind::Piece | LaneKind::LastPiece) {
-                let sums = &mut self.triangle;
-                sums.flux += k.flux[l];
-                sums.area += k.area[l];
-                sums.moment += Vector3::new(g[0][l], g[1][l], g[2][l]) * k.area[l];
-                sums.velocity += k.velocity(l) * k.area[l];
-                if entry.kind == LaneKind::LastPiece {
-                    let triangle = match cut_triangles {
-                        Some(carried) => carried[l],
-                        None => CutTriangle::of_corners(entry.vertices.map(|i| self.points[i])),
-                    };
-                    self.end_cut_triangle(entry.triangle, &triangle);
-                }
+            let sums = &mut self.triangle;
+            sums.flux += k.flux[l];
+            sums.area += k.area[l];
+            sums.moment += Vector3::new(g[0][l], g[1][l], g[2][l]) * k.area[l];
+            sums.velocity += k.velocity(l) * k.area[l];
+            if entry.kind == LaneKind::LastPiece {
+                self.end_cut_triangle(entry.triangle, &cut_triangles[l]);
             }
         }
     }
@@ -1000,28 +1020,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
-    /// A triangle with no vertex under water: its slamming history is zero flux, and all of
-    /// it meets the wind. With `c` its doubled area vector, `(n·ŵ) A = (c·ŵ)/2`: no square
-    /// root.
-    #[inline(always)]
-    pub(crate) fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
-        if self.params.slamming.is_some() {
-            self.previous_flux[t] = T::zero();
-        }
-        if self.wind.is_some() {
-            let [a, b, c] = indices.map(|i| self.points[i]);
-            // Component by component (on `Vector3` temporaries the compiler shuffles three-wide
-            // lanes into four-wide registers at every step): c = (b − a) × (c − a).
-            let (ux, uy, uz) = (b.x - a.x, b.y - a.y, b.z - a.z);
-            let (vx, vy, vz) = (c.x - a.x, c.y - a.y, c.z - a.z);
-            let doubled_area = [uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx];
-            self.dry_air(doubled_area, [a.x + b.x + c.x, a.y + b.y + c.y, a.z + b.z + c.z]);
-        }
-    }
-
-    /// [`Self::dry_triangle`] for the lanes of a body-frame block where `dry[l]` is one
-    /// (zero elsewhere), from their stored doubled area vectors `c` and corners (relative to
-    /// the blocks' origin, `offset` from G to that origin).
+    /// The lanes of a block with no vertex under water where `dry[l]` is one (zero
+    /// elsewhere): their slamming history is zero flux, and all of each meets the wind, from
+    /// their stored doubled area vectors `c` (`(n·ŵ) A = (c·ŵ)/2`: no square root) and
+    /// corners (relative to the blocks' origin, `offset` from G to that origin).
     #[inline(always)]
     pub(crate) fn dry_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, dry: &[T; LANES]) {
         if self.params.slamming.is_some() {
@@ -1038,25 +1040,9 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         self.air_arm += Vector3::from(arm) + offset * weight;
     }
 
-    /// The air on a dry triangle: weight `(c·ŵ)/2` where it faces the wind, at the centroid
-    /// `corner_sum / 3`.
-    #[inline(always)]
-    fn dry_air(&mut self, c: [T; 3], corner_sum: [T; 3]) {
-        let Some(wind) = &self.wind else { return };
-        let w = &wind.direction;
-        let weight = (c[0] * w.x + c[1] * w.y + c[2] * w.z) * T::lit(0.5);
-        if weight > T::zero() {
-            let third = weight / T::lit(3.0);
-            self.air_weight += weight;
-            self.air_arm.x += corner_sum[0] * third;
-            self.air_arm.y += corner_sum[1] * third;
-            self.air_arm.z += corner_sum[2] * third;
-        }
-    }
-
-    /// The per-triangle terms' wrenches: `(viscous, pressure drag, suction, slamming, air)`,
-    /// with the per-body friction coefficient applied; `relative_speed` is `|v_rel|`.
-    pub(crate) fn finish(mut self, density: T, relative_speed: T) -> [Wrench<T>; 5] {
+    /// The per-triangle terms' wrenches by kind, with the per-body friction coefficient
+    /// applied; `relative_speed` is `|v_rel|`.
+    pub(crate) fn finish(mut self, density: T, relative_speed: T) -> [(ForceKind, Wrench<T>); 5] {
         for (sum, lanes) in
             [&mut self.viscous_sum, &mut self.pressure_drag, &mut self.suction].into_iter().zip(&self.lanes)
         {
@@ -1082,7 +1068,37 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             None => Wrench::zero(),
         };
-        [viscous, self.pressure_drag, self.suction, self.slamming, air]
+        [
+            (ForceKind::Viscous, viscous),
+            (ForceKind::PressureDrag, self.pressure_drag),
+            (ForceKind::Suction, self.suction),
+            (ForceKind::Slamming, self.slamming),
+            (ForceKind::Air, air),
+        ]
+    }
+}
+
+impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
+    // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
+    const VISITS_DRY: bool = true;
+    const SUMS_PIECES: bool = true;
+    #[inline(always)]
+    fn submerged_batch(
+        &mut self,
+        lanes: &SubmergedLanes<T>,
+        entries: &[LaneEntry; LANES],
+        count: usize,
+        cut_triangles: &CutTriangles<T>,
+    ) {
+        HydrodynamicPass::submerged_batch(self, lanes, entries, count, cut_triangles);
+    }
+    #[inline(always)]
+    fn dry_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, dry: &[T; LANES]) {
+        HydrodynamicPass::dry_lanes(self, block, offset, dry);
+    }
+    #[inline(always)]
+    fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]) {
+        HydrodynamicPass::whole_lanes(self, block, offset, whole);
     }
 }
 
@@ -1110,6 +1126,45 @@ pub fn damping_wrench<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    #[cfg(feature = "alloc")]
+    fn every_hydrodynamic_kind_is_reachable_by_name() {
+        let mut p = HydrodynamicParams::<f64>::none();
+        for kind in ForceKind::ALL {
+            let names = HydrodynamicParams::<f64>::coefficient_names(kind);
+            assert_eq!(names.is_empty(), !kind.is_hydrodynamic(), "{kind}");
+            if !kind.is_hydrodynamic() {
+                assert!(p.is_on(kind));
+                continue;
+            }
+            assert!(!p.is_on(kind));
+            for (i, name) in names.iter().enumerate() {
+                p.set_coefficient(kind, name, 2.0 + i as f64).unwrap();
+                assert_eq!(p.coefficient(kind, name), Some(2.0 + i as f64), "{kind}.{name}");
+            }
+            assert!(p.is_on(kind));
+            let e = p.set_coefficient(kind, "nope", 1.0).unwrap_err();
+            assert_eq!(e, StepError::UnknownCoefficient { kind, names });
+            // The error names the coefficients there are.
+            let message = alloc::format!("{e}");
+            assert!(names.iter().all(|n| message.contains(n)), "{message}");
+        }
+        // Off and on again keeps nothing of the old values but the defaults.
+        p.set_on(ForceKind::Viscous, false);
+        assert!(!p.is_on(ForceKind::Viscous));
+        p.set_on(ForceKind::Viscous, true);
+        assert_eq!(p.viscous, HydrodynamicParams::every_term().viscous);
+        // The cast keeps every coefficient, the wind too.
+        p.air.as_mut().unwrap().wind = Vector3::new(1.0, 2.0, 3.0);
+        let q: HydrodynamicParams<f32> = p.cast();
+        for kind in ForceKind::ALL {
+            for name in HydrodynamicParams::<f64>::coefficient_names(kind) {
+                assert_eq!(q.coefficient(kind, name), p.coefficient(kind, name).map(|x| x as f32), "{kind}.{name}");
+            }
+        }
+        assert_eq!(q.air.unwrap().wind, Vector3::new(1.0f32, 2.0, 3.0));
+    }
 
     #[test]
     fn ittc_line_values() {

@@ -54,12 +54,16 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
-pub mod body_lanes;
+pub mod blocks;
 pub mod clip;
 mod error;
+pub mod forces;
 pub mod hull;
 pub mod hydrodynamics;
 pub mod hydrostatics;
+mod lanes;
+mod pass;
+pub mod pieces;
 mod real;
 #[cfg(feature = "alloc")]
 pub mod shapes;
@@ -68,19 +72,23 @@ pub mod water;
 
 pub use clip::{SubmergedTriangle, TriangleCut, WaterlineSegment};
 pub use error::{BufferKind, MeshError, StepError, WaterError};
+pub use forces::{ForceBreakdown, ForceKind, Wrench};
 #[cfg(feature = "alloc")]
 pub use hull::OwnedHull;
 pub use hull::{Hull, HullProperties, MeshEdge};
-pub use hydrodynamics::{BodyMotion, ForceBreakdown, HydrodynamicParams};
+pub use hydrodynamics::{BodyMotion, HydrodynamicParams};
 pub use hydrostatics::{Displacement, Fluid};
+pub use pieces::{PieceBuffers, PieceSink, Submerged};
 pub use real::Real;
 #[cfg(feature = "alloc")]
 pub use step::Scratch;
-pub use step::{
-    BodyPose, StepBuffers, WaterForces, Wrench, compute_forces, compute_forces_without_pieces, compute_hydrostatics,
-    compute_hydrostatics_without_pieces,
-};
+pub use step::{BodyPose, StepBuffers, StepInput, WaterForces, compute};
 pub use water::WaterSurface;
 
 /// Re-export of the `nalgebra` version this crate's math types come from.
 pub use nalgebra;
+
+/// The crate README's code blocks, compiled and run as doctests so that they cannot rot.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -1,33 +1,42 @@
-//! One step of the solver for one body: vertices → water heights → cutting → force sums.
+//! One step of the solver for one body: the pose, the water and the motion in; the water's
+//! force and torque, per kind, out, with the pieces written to a sink if the caller wants
+//! them.
 //!
-//! [`compute_hydrostatics`] runs the whole pipeline with a single pass over the hull
-//! triangles: each is cut ([`clip::cut_triangle`](crate::clip::cut_triangle)), its pieces
-//! are written to the caller's buffers and summed at once (the formulas of [`PressureSums`],
-//! eight pieces at a time as vector code, with one accumulator per lane, so the sums agree
-//! with the stages run one by one to rounding, not bit for bit). The stages are
-//! also available alone ([`prepare_vertices`], [`clip::cut_hull`](crate::clip::cut_hull),
-//! [`hydrostatics::sum_pressure`](crate::hydrostatics::sum_pressure)) for callers and
-//! benchmarks that want one of them.
+//! [`compute`] is the whole step, in one pass over the hull's triangle blocks
+//! (see [`crate::blocks`]), in the body frame:
+//!
+//! 1. the corner heights `h = y − η`: in still water linear in the body-frame position,
+//!    `h = h₀ + k · v` with `k = Rᵀ ŷ` (no vertex is transformed); in other water one query
+//!    per vertex, eight at a time ([`WaterSurface::elevation_lanes`]);
+//! 2. per block: a block under water as a whole adds its stored pressure integrals, a dry
+//!    one is skipped, and the rest sum their triangles submerged whole in lanes and cut the
+//!    few the surface crosses ([`clip::cut_triangle`](crate::clip::cut_triangle));
+//! 3. the hydrodynamic terms switched on in [`StepInput::params`] on the same lanes, with
+//!    the body's motion, the water's velocity and the wind turned into the body frame;
+//! 4. every sum turned back to the world once (`R F`, `R τ`).
+//!
+//! A [`PieceSink`] that takes pieces gets each submerged triangle and waterline segment,
+//! in the world orientation relative to the centre of mass, from the same pass.
 //!
 //! ## Frames and precision
 //!
-//! The hull's vertices are transformed once per step to `rᵢ = R (vᵢ − G_local)`: the world
-//! orientation, relative to the centre of mass `G`. The water is queried at the world points
-//! `G_ws + rᵢ`, and every piece, force arm and torque is computed from the `rᵢ`, so a ship
-//! 10 km from the origin keeps its torque to the precision of its own size, even in `f32`.
-//! Heights are `hᵢ = (G_y − ηᵢ) + r_{i,y}`.
+//! Everything is relative to the centre of mass `G`; only the water query sees world
+//! coordinates (`G_ws + R (v − G)`), so a ship 10 km from the origin keeps its torque to the
+//! precision of its own size, even in `f32`.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::Real;
-use crate::body_lanes::{self, HeightFloor, HeightSource, TriangleBlock};
-use crate::clip::{SubmergedTriangle, TriangleCut, WaterlineSegment, check_len, cut_triangle};
+use crate::blocks::TriangleBlock;
+use crate::clip::{SubmergedTriangle, WaterlineSegment, check_len};
 use crate::error::{BufferKind, StepError, WaterError};
+use crate::forces::{ForceBreakdown, ForceKind, Wrench};
 use crate::hull::Hull;
-use crate::hydrodynamics::{
-    BodyMotion, ForceBreakdown, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench,
-};
-use crate::hydrostatics::{CutTriangles, Fluid, LANES, LaneEntry, LaneKind, PressureSums, SubmergedLanes};
+use crate::hydrodynamics::{BodyMotion, HydrodynamicParams, HydrodynamicPass, WaterVelocity, damping_wrench};
+use crate::hydrostatics::Fluid;
+use crate::lanes::LANES;
+use crate::pass::{self, HeightFloor, HeightSource};
+use crate::pieces::{PieceBlock, PieceBuffers, PieceCounts, PieceFrame, PieceSink, Submerged};
 use crate::water::{QUERY_LANES, WaterSurface};
 
 // The vertices' lanes are the water query's.
@@ -63,59 +72,129 @@ impl<T: Real> BodyPose<T> {
     }
 }
 
-/// The per-step buffers, borrowed from the caller. Size them once from the hull: one entry
-/// per vertex for the point, height and velocity buffers, [`Hull::submerged_capacity`] and
-/// [`Hull::waterline_capacity`] for the pieces, one per triangle for the slamming history.
+/// Everything one step reads besides the hull and the buffers.
+///
+/// [`StepInput::new`] gives a hydrostatic step (every hydrodynamic term off) at time 0 in
+/// sea water; the chained setters change one field each:
+///
+/// ```
+/// # use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, StepInput, water::FlatWater};
+/// # use hull_core::nalgebra::{Isometry3, Point3};
+/// let water = FlatWater::new(0.0f64);
+/// let pose = BodyPose::new(Isometry3::identity(), Point3::origin());
+/// let input = StepInput::new(pose, &water)
+///     .time(1.5)
+///     .dt(1.0 / 60.0)
+///     .motion(BodyMotion::at_rest(800.0))
+///     .params(HydrodynamicParams::default());
+/// assert_eq!(input.time, 1.5);
+/// ```
+pub struct StepInput<'w, T: nalgebra::Scalar, W: ?Sized> {
+    /// The body's pose and centre of mass.
+    pub pose: BodyPose<T>,
+    /// The body's velocity (world frame) and mass, which the hydrodynamic terms read.
+    pub motion: BodyMotion<T>,
+    /// The water surface.
+    pub water: &'w W,
+    /// Time, s: the water is queried at it.
+    pub time: T,
+    /// The step, s, that the slamming history advances by (finite and positive).
+    pub dt: T,
+    /// The water's density and gravity.
+    pub fluid: Fluid<T>,
+    /// Which hydrodynamic terms act, and their coefficients.
+    pub params: HydrodynamicParams<T>,
+}
+
+// By hand: derived, they would ask the water surface to be `Copy` and `Debug` too.
+impl<T: Real, W: ?Sized> Clone for StepInput<'_, T, W> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T: Real, W: ?Sized> Copy for StepInput<'_, T, W> {}
+
+impl<T: Real, W: ?Sized> core::fmt::Debug for StepInput<'_, T, W> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("StepInput")
+            .field("pose", &self.pose)
+            .field("motion", &self.motion)
+            .field("time", &self.time)
+            .field("dt", &self.dt)
+            .field("fluid", &self.fluid)
+            .field("params", &self.params)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'w, T: Real, W: ?Sized> StepInput<'w, T, W> {
+    /// A hydrostatic step of a body at `pose` in `water`: time 0, `dt = 1/60 s`, at rest with
+    /// no mass, sea water, every hydrodynamic term off.
+    pub fn new(pose: BodyPose<T>, water: &'w W) -> Self {
+        Self {
+            pose,
+            motion: BodyMotion::at_rest(T::zero()),
+            water,
+            time: T::zero(),
+            dt: T::lit(1.0 / 60.0),
+            fluid: Fluid::sea_water(),
+            params: HydrodynamicParams::none(),
+        }
+    }
+
+    /// With the time `time`, s.
+    #[must_use]
+    pub fn time(self, time: T) -> Self {
+        Self { time, ..self }
+    }
+
+    /// With the step `dt`, s.
+    #[must_use]
+    pub fn dt(self, dt: T) -> Self {
+        Self { dt, ..self }
+    }
+
+    /// With the body's motion.
+    #[must_use]
+    pub fn motion(self, motion: BodyMotion<T>) -> Self {
+        Self { motion, ..self }
+    }
+
+    /// With the fluid.
+    #[must_use]
+    pub fn fluid(self, fluid: Fluid<T>) -> Self {
+        Self { fluid, ..self }
+    }
+
+    /// With the hydrodynamic terms of `params`.
+    #[must_use]
+    pub fn params(self, params: HydrodynamicParams<T>) -> Self {
+        Self { params, ..self }
+    }
+}
+
+/// The per-step buffers, borrowed from the caller. Size them once from the hull (one
+/// entry per vertex, one per triangle for the slamming history); each may be empty where
+/// the step does not need it, and a buffer the step needs but is too short is an error
+/// naming it ([`StepError::BufferTooSmall`]).
 #[derive(Debug)]
 pub struct StepBuffers<'a, T: nalgebra::Scalar> {
-    /// World positions of the vertices, m (the water query points).
-    pub points_ws: &'a mut [Point3<T>],
-    /// Vertex positions relative to the centre of mass, world orientation, m. The steps
-    /// without pieces do not use it (it may be empty for them).
-    pub points_rel: &'a mut [Vector3<T>],
-    /// Vertex heights above the water `h = y − η`, m.
+    /// Vertex heights above the water `h = y − η`, m. Written in water that is not still
+    /// (one per vertex); still water does not touch it (the heights there are linear in
+    /// the body-frame position and never stored).
     pub heights: &'a mut [T],
+    /// World positions of the vertices, m: written (one per vertex) only when a
+    /// hydrodynamic term reads the water's velocity and that velocity is not uniform.
+    pub points_ws: &'a mut [Point3<T>],
     /// The water's velocity at the vertices of the triangles that touch the water, m/s
-    /// ([`WaterSurface::velocity_at`]; NaN at the others). One per vertex when a hydrodynamic
-    /// term needs it and the water's velocity is not uniform; may be empty otherwise (the
-    /// hydrostatic step never touches it).
+    /// ([`WaterSurface::velocity_at`]; NaN at the others). One per vertex under the same
+    /// condition as `points_ws`.
     pub water_velocities: &'a mut [Vector3<T>],
-    /// Submerged triangles; the first [`WaterForces::submerged_count`] are valid after a step.
-    pub submerged: &'a mut [SubmergedTriangle<T>],
-    /// Waterline segments; the first [`WaterForces::waterline_count`] are valid after a step.
-    pub waterline: &'a mut [WaterlineSegment<T>],
     /// Slamming history: each hull triangle's swept-volume rate at the previous step (m³/s),
-    /// NaN where there is none yet. One per triangle when slamming is on; may be empty
-    /// otherwise. Fill it with NaN to start (or restart, after a teleport) a body's history.
+    /// NaN where there is none yet. One per triangle when slamming is on. Fill it with NaN to
+    /// start (or restart, after a teleport) a body's history.
     pub previous_flux: &'a mut [T],
-}
-
-impl<T: Real> StepBuffers<'_, T> {
-    /// Checks every buffer against the hull; the error names the first too-small one.
-    pub fn check(&self, hull: &Hull<'_, T>) -> Result<(), StepError> {
-        let v = hull.vertices().len();
-        check_len(BufferKind::PointsWorld, self.points_ws.len(), v)?;
-        check_len(BufferKind::PointsRelative, self.points_rel.len(), v)?;
-        check_len(BufferKind::Heights, self.heights.len(), v)?;
-        check_len(BufferKind::Submerged, self.submerged.len(), hull.submerged_capacity())?;
-        check_len(BufferKind::Waterline, self.waterline.len(), hull.waterline_capacity())
-    }
-}
-
-/// A force and a torque.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Wrench<T: nalgebra::Scalar> {
-    /// Force, world frame, N.
-    pub force: Vector3<T>,
-    /// Torque about the centre of mass, world frame, N·m.
-    pub torque: Vector3<T>,
-}
-
-impl<T: Real> Wrench<T> {
-    /// No force, no torque.
-    pub fn zero() -> Self {
-        Self { force: Vector3::zeros(), torque: Vector3::zeros() }
-    }
 }
 
 /// The result of one step for one body.
@@ -125,20 +204,16 @@ pub struct WaterForces<T: nalgebra::Scalar> {
     pub force: Vector3<T>,
     /// Total torque about the centre of mass, world frame, N·m.
     pub torque: Vector3<T>,
-    /// The force and torque of each kind (hydrostatic, damping, ...); they sum to the total.
+    /// The force and torque of each kind, indexed by [`ForceKind`]; they sum to the total.
     pub breakdown: ForceBreakdown<T>,
     /// The centre of mass the torque is about, world frame, m.
     pub center_of_mass: Point3<T>,
-    /// Submerged (wetted) area `Σ Aᵢ` over the submerged triangles, m².
+    /// Submerged (wetted) area `Σ Aᵢ` over the submerged pieces, m².
     pub wetted_area: T,
     /// Total hull area, m² (for the submerged-area ratio).
     pub hull_area: T,
     /// Waterline length `Σ |segment|`, m.
     pub waterline_length: T,
-    /// Submerged triangles written to [`StepBuffers::submerged`].
-    pub submerged_count: usize,
-    /// Waterline segments written to [`StepBuffers::waterline`].
-    pub waterline_count: usize,
 }
 
 impl<T: Real> WaterForces<T> {
@@ -148,69 +223,142 @@ impl<T: Real> WaterForces<T> {
     }
 }
 
-/// Stage 1 and 2: transforms the vertices (`points_rel`, `points_ws`), queries the water once
-/// per vertex and stores the heights `h = y − η` (`heights`). Returns the centre of mass in
-/// the world.
+/// The whole step: the water's force and torque on the body, per kind, with the wetted
+/// area and the waterline length; the submerged triangles and waterline segments go to
+/// `pieces` (`&mut ()` for none: the fast path).
 ///
-/// Errors: a too-small buffer or a non-finite pose before anything is written; a water
-/// error or a non-finite elevation (naming the vertex) after.
-pub fn prepare_vertices<T: Real, W: WaterSurface<T> + ?Sized>(
+/// With every hydrodynamic term off (`input.params`, [`HydrodynamicParams::none`], as
+/// [`StepInput::new`] sets it) this is the hydrostatic step. Otherwise `input.motion` is the
+/// body's velocity (world frame) and mass, and `input.dt` the step the slamming history
+/// (`buffers.previous_flux`) advances by. Allocates nothing. The hull needs its triangle
+/// blocks ([`Hull::with_lanes`]; an [`OwnedHull`](crate::OwnedHull) has them).
+///
+/// Buffers: see [`StepBuffers`]: in still water with no per-vertex water velocity none is
+/// touched and each may be empty. In other water `buffers.heights` takes one height per
+/// vertex; blocks of triangles that lie wholly above [`WaterSurface::elevation_bounds`]'
+/// highest elevation, or whose corners are all above the water, are skipped.
+///
+/// Errors, before anything is written: [`StepError::NoTriangleBlocks`], an invalid fluid,
+/// coefficient, motion or `dt`, a non-finite pose or time, a buffer too small
+/// ([`StepError::BufferTooSmall`], also from the sink's [`PieceSink::begin`]). After: a water
+/// error or a non-finite elevation naming the vertex, and [`StepError::NonFiniteResult`] if
+/// the sums overflow; the buffers' and the sink's contents are then unspecified.
+pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
     hull: &Hull<'_, T>,
-    pose: &BodyPose<T>,
-    water: &W,
-    time: T,
+    input: &StepInput<'_, T, W>,
     buffers: &mut StepBuffers<'_, T>,
-) -> Result<Point3<T>, StepError> {
-    buffers.check(hull)?;
-    if !pose.is_valid() || !time.is_finite() {
-        return Err(StepError::NonFinitePose);
-    }
+    pieces: &mut S,
+) -> Result<WaterForces<T>, StepError> {
+    let StepInput { ref pose, ref motion, water, time, dt, ref fluid, ref params } = *input;
+    check_inputs(hull, input, buffers.previous_flux.len())?;
+    let frame = BodyFrame::new(hull, pose)?;
+    pieces.begin(hull, &frame.pass)?;
     let n = hull.vertices().len();
-    let rotation = pose.position.rotation.to_rotation_matrix();
-    let com_ws = pose.center_of_mass_ws();
-    let points_rel = &mut buffers.points_rel[..n];
-    let points_ws = &mut buffers.points_ws[..n];
-    let heights = &mut buffers.heights[..n];
-    if let Some(level) = water.uniform_elevation() {
-        // Still water: one loop, no query. A non-finite level makes every height so.
-        if !level.is_finite() {
-            return Err(StepError::NonFiniteWaterHeight { vertex: 0 });
+    let StepBuffers { points_ws, heights, water_velocities, previous_flux } = buffers;
+    // The water's velocity per vertex needs the vertices' world points and heights.
+    let uniform_velocity = water.uniform_velocity();
+    let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
+    let heights = frame.heights(hull, pose, water, time, velocity_per_vertex, points_ws, heights)?;
+    let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
+    let triangle_count = hull.triangles().len();
+    let mut breakdown = ForceBreakdown::zero();
+    let sums = if params.needs_pass() {
+        let to_body = frame.pass.rotation.transpose();
+        let water_velocity = match (uniform_velocity, &heights) {
+            (Some(u), _) => WaterVelocity::Uniform(to_body * u),
+            (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
+                check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
+                let velocities = &mut water_velocities[..n];
+                water_velocities_of_wet_triangles(
+                    hull.triangles(),
+                    &points_ws[..n],
+                    per_vertex,
+                    water,
+                    time,
+                    velocities,
+                )?;
+                for u in velocities.iter_mut().filter(|u| u.x.is_finite()) {
+                    *u = to_body * *u;
+                }
+                WaterVelocity::PerVertex(velocities)
+            }
+            _ => WaterVelocity::Uniform(Vector3::zeros()),
+        };
+        let mut body_params = *params;
+        if let Some(air) = &mut body_params.air {
+            air.wind = to_body * air.wind;
         }
-        let above = com_ws.y - level;
-        let vertices = hull.vertices().iter().zip(points_rel.iter_mut()).zip(points_ws.iter_mut());
-        let mut finite = true;
-        for (((v, rel), ws), h) in vertices.zip(heights.iter_mut()) {
-            *rel = rotation * (v - pose.center_of_mass);
-            *ws = com_ws + *rel;
-            *h = above + rel.y;
-            finite &= h.is_finite();
+        let body_motion = BodyMotion {
+            linear_velocity: to_body * motion.linear_velocity,
+            angular_velocity: to_body * motion.angular_velocity,
+            mass: motion.mass,
+        };
+        let mut terms = HydrodynamicPass::new(
+            dt,
+            body_motion,
+            &body_params,
+            hull.properties().area,
+            previous_flux,
+            water_velocity,
+            to_body * relative_velocity,
+        );
+        let sums = pass::sum_blocks(frame.blocks, triangle_count, &frame.pass, heights, &mut terms, pieces);
+        for (kind, wrench) in terms.finish(fluid.density, relative_velocity.norm()) {
+            breakdown[kind] = frame.to_world(wrench);
         }
-        first_non_finite_elevation(finite, heights)?;
-        return Ok(com_ws);
+        sums
+    } else {
+        pass::sum_blocks(frame.blocks, triangle_count, &frame.pass, heights, &mut (), pieces)
+    };
+    let (force, torque) = sums.pressure.wrench(fluid.specific_weight());
+    breakdown[ForceKind::Hydrostatic] = frame.to_world(Wrench { force, torque });
+    breakdown[ForceKind::Damping] = hull_damping(hull, params, sums.doubled_area, relative_velocity, motion);
+    finish(hull, frame.com_ws, sums.doubled_area, sums.waterline_length, breakdown)
+}
+
+/// The checks made before anything is written: the fluid, the coefficients, the motion,
+/// `dt`, and the slamming history's length.
+fn check_inputs<T: Real, W: ?Sized>(
+    hull: &Hull<'_, T>,
+    input: &StepInput<'_, T, W>,
+    previous_flux_len: usize,
+) -> Result<(), StepError> {
+    input.fluid.validate()?;
+    input.params.validate()?;
+    if !input.motion.is_valid() {
+        return Err(StepError::NonFiniteMotion);
     }
-    let rotation = rotation.into_inner();
-    let (vertex_chunks, vertex_rest) = hull.vertices().as_chunks::<LANES>();
-    let (rel_chunks, rel_rest) = points_rel.as_chunks_mut::<LANES>();
-    let (ws_chunks, ws_rest) = points_ws.as_chunks_mut::<LANES>();
-    for ((vertices, rel), ws) in vertex_chunks.iter().zip(rel_chunks).zip(ws_chunks.iter_mut()) {
-        let [x, y, z] = rotate_lanes(vertices, &pose.center_of_mass, &rotation);
-        for l in 0..LANES {
-            rel[l] = Vector3::new(x[l], y[l], z[l]);
-            ws[l] = com_ws + rel[l];
-        }
+    if !(input.dt.is_finite() && input.dt > T::zero()) {
+        return Err(StepError::InvalidTimeStep);
     }
-    for ((v, rel), ws) in vertex_rest.iter().zip(rel_rest).zip(ws_rest) {
-        *rel = rotate_one(v, &pose.center_of_mass, &rotation);
-        *ws = com_ws + *rel;
+    if input.params.slamming.is_some() {
+        check_len(BufferKind::PreviousFlux, previous_flux_len, hull.triangles().len())?;
     }
-    water.elevations(points_ws, time, heights)?;
-    let mut finite = true;
-    for (h, rel) in heights.iter_mut().zip(points_rel.iter()) {
-        finite &= h.is_finite();
-        *h = (com_ws.y - *h) + rel.y;
+    Ok(())
+}
+
+fn finish<T: Real>(
+    hull: &Hull<'_, T>,
+    com_ws: Point3<T>,
+    doubled_area: T,
+    waterline_length: T,
+    breakdown: ForceBreakdown<T>,
+) -> Result<WaterForces<T>, StepError> {
+    let wetted_area = doubled_area * T::lit(0.5);
+    let total = breakdown.total();
+    let finite = breakdown.is_finite() && total.is_finite() && wetted_area.is_finite() && waterline_length.is_finite();
+    if !finite {
+        return Err(StepError::NonFiniteResult);
     }
-    first_non_finite_elevation(finite, heights)?;
-    Ok(com_ws)
+    Ok(WaterForces {
+        force: total.force,
+        torque: total.torque,
+        breakdown,
+        center_of_mass: com_ws,
+        wetted_area,
+        hull_area: hull.properties().area,
+        waterline_length,
+    })
 }
 
 /// `R (v − G)` of eight vertices, by coordinate (`[x, y, z]`, each by lane): the rotation as
@@ -297,294 +445,62 @@ fn first_non_finite_elevation<T: Real>(finite: bool, heights: &[T]) -> Result<()
     Err(StepError::NonFiniteWaterHeight { vertex })
 }
 
-/// What the single pass over the hull triangles hands its pieces and dry triangles to.
-///
-/// The hydrostatic-only path uses `()`, which keeps the methods' empty defaults: they
-/// compile away, so switching the hydrodynamic terms off costs nothing in the loop.
-pub(crate) trait PassVisitor<T: Real> {
-    /// Whether dry triangles (no vertex under water) are handed to the visitor at all.
-    const VISITS_DRY: bool;
-    /// Whether the submerged pieces are handed to the visitor at all.
-    const SUMS_PIECES: bool;
-    /// A batch of `count` submerged pieces, just summed, with their hull triangles (corners
-    /// and area vectors) where the pass has them (see [`HydrodynamicPass::submerged_batch`]).
-    #[inline(always)]
-    fn submerged_batch(
-        &mut self,
-        _lanes: &SubmergedLanes<T>,
-        _entries: &[LaneEntry; LANES],
-        _count: usize,
-        _cut_triangles: Option<&CutTriangles<T>>,
-    ) {
-    }
-    /// A triangle with every vertex at or above the surface.
-    #[inline(always)]
-    fn dry_triangle(&mut self, _t: usize, _indices: [usize; 3]) {}
-    /// The lanes of a body-frame block with `dry[l] = 1`, `offset` from G to the blocks'
-    /// origin (see [`HydrodynamicPass::dry_lanes`]).
-    #[inline(always)]
-    fn dry_lanes(&mut self, _block: &TriangleBlock<T>, _offset: &Vector3<T>, _dry: &[T; LANES]) {}
-    /// The triangles of a body-frame block submerged whole, `whole[l] = 1` (see
-    /// [`HydrodynamicPass::whole_lanes`]).
-    #[inline(always)]
-    fn whole_lanes(&mut self, _block: &TriangleBlock<T>, _offset: &Vector3<T>, _whole: &[T; LANES]) {}
-}
-
-impl<T: Real> PassVisitor<T> for () {
-    const VISITS_DRY: bool = false;
-    const SUMS_PIECES: bool = false;
-}
-
-impl<T: Real> PassVisitor<T> for HydrodynamicPass<'_, T> {
-    // Slamming records every triangle's flux (zero when dry) and air acts on dry faces.
-    const VISITS_DRY: bool = true;
-    const SUMS_PIECES: bool = true;
-    #[inline(always)]
-    fn submerged_batch(
-        &mut self,
-        lanes: &SubmergedLanes<T>,
-        entries: &[LaneEntry; LANES],
-        count: usize,
-        cut_triangles: Option<&CutTriangles<T>>,
-    ) {
-        HydrodynamicPass::submerged_batch(self, lanes, entries, count, cut_triangles);
-    }
-    #[inline(always)]
-    fn dry_triangle(&mut self, t: usize, indices: [usize; 3]) {
-        HydrodynamicPass::dry_triangle(self, t, indices);
-    }
-    #[inline(always)]
-    fn dry_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, dry: &[T; LANES]) {
-        HydrodynamicPass::dry_lanes(self, block, offset, dry);
-    }
-    #[inline(always)]
-    fn whole_lanes(&mut self, block: &TriangleBlock<T>, offset: &Vector3<T>, whole: &[T; LANES]) {
-        HydrodynamicPass::whole_lanes(self, block, offset, whole);
-    }
-}
-
-/// What the pass sums besides the visitor's terms.
-struct PassTotals<T: Real> {
-    pressure: PressureSums<T>,
+/// Rigid-body damping with the submerged-area ratio `(Σ|c| / 2) / A_hull` (at most 1; zero
+/// for a hull of no area), zero when `params.damping` is off.
+fn hull_damping<T: Real>(
+    hull: &Hull<'_, T>,
+    params: &HydrodynamicParams<T>,
     doubled_area: T,
-    waterline_length: T,
-    submerged_count: usize,
-    waterline_count: usize,
+    relative_velocity: Vector3<T>,
+    motion: &BodyMotion<T>,
+) -> Wrench<T> {
+    let Some(damping) = &params.damping else { return Wrench::zero() };
+    let hull_area = hull.properties().area;
+    let ratio = if hull_area > T::zero() { (doubled_area * T::lit(0.5) / hull_area).min(T::one()) } else { T::zero() };
+    damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity)
 }
 
-/// The single pass: cut every triangle, write its pieces and segment, sum the pressure and
-/// hand the pieces to the visitor.
-///
-/// Written for speed, because it is the hot loop: the points and heights are resliced to one
-/// length so that one bounds check covers both; a dry triangle costs its three heights and a
-/// compare; every submerged piece (mostly whole triangles, the other common case; the few
-/// triangles the surface crosses are cut by [`cut_triangle`]) is written to the output and
-/// gathered into [`SubmergedLanes`], which sums [`LANES`] at a time as vector code and hands
-/// the batch to the visitor. The order of the sums is fixed by the triangle order.
-#[inline(always)]
-fn fused_pass<T: Real, V: PassVisitor<T>>(
+/// The water's velocity at the vertices of the triangles with a vertex under water (the only
+/// ones that have pieces, so the only ones the pass reads); the other entries are left NaN.
+/// Dry triangles are about half of a floating hull, and in waves the velocity (a sine, a
+/// cosine and an exponential per component) is most of the hydrodynamic cost.
+fn water_velocities_of_wet_triangles<T: Real, W: WaterSurface<T> + ?Sized>(
     triangles: &[[u32; 3]],
-    points: &[Vector3<T>],
+    points_ws: &[Point3<T>],
     heights: &[T],
-    submerged: &mut [SubmergedTriangle<T>],
-    waterline: &mut [WaterlineSegment<T>],
-    visitor: &mut V,
-) -> PassTotals<T> {
-    let n = points.len().min(heights.len());
-    let (points, heights) = (&points[..n], &heights[..n]);
-    let zero = T::zero();
-    let mut totals = PassTotals {
-        pressure: PressureSums::default(),
-        doubled_area: zero,
-        waterline_length: zero,
-        submerged_count: 0,
-        waterline_count: 0,
-    };
-    let mut lanes = SubmergedLanes::new();
-    let mut entries = [LaneEntry::EMPTY; LANES];
-    for (t, tri) in triangles.iter().enumerate() {
+    water: &W,
+    time: T,
+    velocities: &mut [Vector3<T>],
+) -> Result<(), StepError> {
+    let unneeded = Vector3::repeat(T::lit(f64::NAN));
+    velocities.fill(unneeded);
+    for tri in triangles {
         let [i, j, k] = tri.map(|v| v as usize);
-        let h = [heights[i], heights[j], heights[k]];
-        let below = (h[0] < zero) as u8 | (((h[1] < zero) as u8) << 1) | (((h[2] < zero) as u8) << 2);
-        if below == 0 {
-            if V::VISITS_DRY {
-                visitor.dry_triangle(t, [i, j, k]);
+        if heights[i] < T::zero() || heights[j] < T::zero() || heights[k] < T::zero() {
+            for v in [i, j, k] {
+                velocities[v] = Vector3::zeros();
             }
+        }
+    }
+    for (vertex, u) in velocities.iter_mut().enumerate() {
+        if !u.x.is_finite() {
             continue;
         }
-        let p = [points[i], points[j], points[k]];
-        let vertices = [i, j, k];
-        let mut batch =
-            Batch { lanes: &mut lanes, entries: &mut entries, submerged: &mut *submerged, visitor: &mut *visitor };
-        if below == 0b111 {
-            let depths = [-h[0], -h[1], -h[2]];
-            batch.push(
-                SubmergedTriangle { points: p, depths, source: t as u32 },
-                t,
-                vertices,
-                LaneKind::Whole,
-                &mut totals,
-            );
-            continue;
-        }
-        match cut_triangle(p, h, t as u32) {
-            TriangleCut::Dry => {}
-            // Two corners under water and the third exactly on the surface: the triangle itself.
-            TriangleCut::Submerged(piece) => batch.push(piece, t, vertices, LaneKind::Whole, &mut totals),
-            TriangleCut::OneBelow { piece, waterline: segment } => {
-                batch.push(piece, t, vertices, LaneKind::LastPiece, &mut totals);
-                add_segment(segment, &mut totals, waterline);
-            }
-            TriangleCut::TwoBelow { pieces, waterline: segment } => {
-                batch.push(pieces[0], t, vertices, LaneKind::Piece, &mut totals);
-                batch.push(pieces[1], t, vertices, LaneKind::LastPiece, &mut totals);
-                add_segment(segment, &mut totals, waterline);
-            }
+        *u = water.velocity_at(&points_ws[vertex], heights[vertex], time);
+        if !u.iter().all(|c| c.is_finite()) {
+            return Err(StepError::NonFiniteWaterVelocity { vertex });
         }
     }
-    if lanes.len > 0 {
-        flush(&mut lanes, &entries, None, visitor);
-    }
-    (totals.pressure, totals.doubled_area) = lanes.totals();
-    totals
+    Ok(())
 }
 
-/// Where a submerged piece goes: the output buffer and the lanes, which are summed and
-/// handed to the visitor when full.
-struct Batch<'a, T: Real, V> {
-    lanes: &'a mut SubmergedLanes<T>,
-    entries: &'a mut [LaneEntry; LANES],
-    submerged: &'a mut [SubmergedTriangle<T>],
-    visitor: &'a mut V,
-}
-
-impl<T: Real, V: PassVisitor<T>> Batch<'_, T, V> {
-    #[inline(always)]
-    fn push(
-        &mut self,
-        piece: SubmergedTriangle<T>,
-        t: usize,
-        vertices: [usize; 3],
-        kind: LaneKind,
-        totals: &mut PassTotals<T>,
-    ) {
-        self.submerged[totals.submerged_count] = piece;
-        totals.submerged_count += 1;
-        self.entries[self.lanes.len % LANES] = LaneEntry { triangle: t, vertices, kind };
-        self.lanes.push(&piece.points, piece.depths);
-        if self.lanes.len == LANES {
-            flush(self.lanes, self.entries, None, self.visitor);
-        }
-    }
-}
-
-/// Sums the gathered pieces and hands them to the visitor, with their hull triangles if the
-/// pass has them.
-#[inline(always)]
-pub(crate) fn flush<T: Real, V: PassVisitor<T>>(
-    lanes: &mut SubmergedLanes<T>,
-    entries: &[LaneEntry; LANES],
-    cut_triangles: Option<&CutTriangles<T>>,
-    visitor: &mut V,
-) {
-    let count = lanes.len;
-    lanes.sum_batch();
-    visitor.submerged_batch(lanes, entries, count, cut_triangles);
-}
-
-/// Sums one waterline segment and stores it.
-#[inline(always)]
-fn add_segment<T: Real>(
-    segment: WaterlineSegment<T>,
-    totals: &mut PassTotals<T>,
-    waterline: &mut [WaterlineSegment<T>],
-) {
-    totals.waterline_length += segment.length();
-    waterline[totals.waterline_count] = segment;
-    totals.waterline_count += 1;
-}
-
-fn all_finite<T: Real>(w: &Wrench<T>) -> bool {
-    w.force.iter().chain(w.torque.iter()).all(|c| c.is_finite())
-}
-
-/// The whole step, hydrostatics only: the pressure force and torque on the hull, its
-/// submerged triangles and its waterline.
-///
-/// Writes the submerged triangles and waterline segments to the front of
-/// `buffers.submerged` / `buffers.waterline` (counts in the result). Allocates nothing and
-/// does not touch `buffers.previous_flux`. Errors as [`prepare_vertices`], on an invalid
-/// `fluid`, or with [`StepError::NonFiniteResult`] if the sums overflow; the buffers'
-/// contents are then unspecified.
-pub fn compute_hydrostatics<T: Real, W: WaterSurface<T> + ?Sized>(
-    hull: &Hull<'_, T>,
-    pose: &BodyPose<T>,
-    water: &W,
-    time: T,
-    fluid: &Fluid<T>,
-    buffers: &mut StepBuffers<'_, T>,
-) -> Result<WaterForces<T>, StepError> {
-    fluid.validate()?;
-    let com_ws = prepare_vertices(hull, pose, water, time, buffers)?;
-    let totals = fused_pass(
-        hull.triangles(),
-        buffers.points_rel,
-        buffers.heights,
-        buffers.submerged,
-        buffers.waterline,
-        &mut (),
-    );
-    let (force, torque) = totals.pressure.wrench(fluid.specific_weight());
-    let mut breakdown = ForceBreakdown::zero();
-    breakdown.hydrostatic = Wrench { force, torque };
-    finish(hull, com_ws, &totals, breakdown)
-}
-
-/// The hydrostatic step without the submerged triangles: the same force, torque, wetted
-/// area and waterline length as [`compute_hydrostatics`] (to rounding), about twice as
-/// fast, with no pieces written ([`WaterForces::submerged_count`] and
-/// [`WaterForces::waterline_count`] are zero).
-///
-/// For bodies that need only the wrench (hydrostatics, plus damping from the wetted-area
-/// ratio): the triangles submerged whole are summed in the body frame from the hull's
-/// triangle blocks ([`Hull::with_lanes`]; an [`OwnedHull`](crate::OwnedHull) has them), and
-/// only the triangles the surface crosses are transformed and cut (see
-/// [`crate::body_lanes`]).
-///
-/// In still water ([`WaterSurface::uniform_elevation`]) the buffers are not touched, and
-/// may be empty. In other water the step queries the water once per vertex, as
-/// [`compute_hydrostatics`] does, into `buffers.heights` (one per vertex; the other buffers,
-/// `buffers.points_ws` too, are not used: the world points are queried from registers, eight
-/// at a time, through [`WaterSurface::elevation_lanes`]). Blocks of triangles that lie wholly
-/// above [`WaterSurface::elevation_bounds`]' highest elevation, or whose corners are all
-/// above the water, are skipped.
-///
-/// Errors: [`StepError::NoTriangleBlocks`] for a hull without blocks, and as
-/// [`compute_hydrostatics`].
-pub fn compute_hydrostatics_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
-    hull: &Hull<'_, T>,
-    pose: &BodyPose<T>,
-    water: &W,
-    time: T,
-    fluid: &Fluid<T>,
-    buffers: &mut StepBuffers<'_, T>,
-) -> Result<WaterForces<T>, StepError> {
-    fluid.validate()?;
-    let frame = BodyFrame::new(hull, pose)?;
-    let heights = frame.heights(hull, pose, water, time, false, buffers.points_ws, buffers.heights)?;
-    let sums = body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut ());
-    let mut breakdown = ForceBreakdown::zero();
-    breakdown.hydrostatic = frame.to_world(sums.pressure.wrench(fluid.specific_weight()));
-    finish(hull, frame.com_ws, &frame.totals(&sums), breakdown)
-}
-
-/// The body frame of the steps without pieces: the rotation, the blocks and their origin.
+/// The body frame of the step: the blocks, the rotation and the blocks' origin.
 struct BodyFrame<'a, T: Real> {
     blocks: &'a [TriangleBlock<T>],
-    rotation: nalgebra::Matrix3<T>,
     com_ws: Point3<T>,
-    /// `O − G`, body frame: from the centre of mass to the blocks' origin (the centroid).
-    offset: Vector3<T>,
+    /// The rotation `R` and `O − G`, body frame: from the centre of mass to the blocks'
+    /// origin (the centroid).
+    pass: PieceFrame<T>,
 }
 
 impl<'a, T: Real> BodyFrame<'a, T> {
@@ -595,9 +511,11 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         }
         Ok(Self {
             blocks,
-            rotation: pose.position.rotation.to_rotation_matrix().into_inner(),
             com_ws: pose.center_of_mass_ws(),
-            offset: hull.properties().centroid - pose.center_of_mass,
+            pass: PieceFrame {
+                offset: hull.properties().centroid - pose.center_of_mass,
+                rotation: pose.position.rotation.to_rotation_matrix().into_inner(),
+            },
         })
     }
 
@@ -620,7 +538,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         if !time.is_finite() {
             return Err(StepError::NonFinitePose);
         }
-        let r = &self.rotation;
+        let r = &self.pass.rotation;
         let k = Vector3::new(r.m21, r.m22, r.m23);
         if let Some(level) = water.uniform_elevation().filter(|_| !per_vertex) {
             if !level.is_finite() {
@@ -692,7 +610,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         if let Some((_, highest)) = bounds
             && highest_seen.iter().any(|&eta| eta > highest)
         {
-            return Err(elevation_above_bounds(hull, pose, &self.rotation, com_ws, water, time, highest));
+            return Err(elevation_above_bounds(hull, pose, r, com_ws, water, time, highest));
         }
         let floor = bounds.map(|(_, highest)| {
             // Every h is (G_y − η) + k · (v − G) ≥ (G_y − η_max) + k · (O − G) + k · (v − O),
@@ -706,309 +624,31 @@ impl<'a, T: Real> BodyFrame<'a, T> {
     /// The heights' constant in still water at `level`, `h₀ = (G_y − level) + k · (O − G)`,
     /// so that `h = h₀ + k · (v − O)` (`k = Rᵀ ŷ`).
     fn still_water_h0(&self, k: &Vector3<T>, level: T) -> T {
-        (self.com_ws.y - level) + k.dot(&self.offset)
+        (self.com_ws.y - level) + k.dot(&self.pass.offset)
     }
 
     /// A body-frame wrench in the world: `(R F, R τ)`.
-    fn to_world(&self, (force, torque): (Vector3<T>, Vector3<T>)) -> Wrench<T> {
-        Wrench { force: self.rotation * force, torque: self.rotation * torque }
-    }
-
-    fn totals(&self, sums: &body_lanes::LaneTotals<T>) -> PassTotals<T> {
-        PassTotals {
-            pressure: sums.pressure,
-            doubled_area: sums.doubled_area,
-            waterline_length: sums.waterline_length,
-            submerged_count: 0,
-            waterline_count: 0,
-        }
+    fn to_world(&self, w: Wrench<T>) -> Wrench<T> {
+        let r = &self.pass.rotation;
+        Wrench { force: r * w.force, torque: r * w.torque }
     }
 }
 
-/// [`compute_forces`] without the submerged triangles: the same forces (to rounding), with
-/// every term the per-triangle ones included, computed in the body frame from the hull's
-/// triangle blocks as [`compute_hydrostatics_without_pieces`] does; nothing is written to
-/// `buffers.submerged` or `buffers.waterline` (the counts are zero).
-///
-/// The body's motion, the water's velocity and the wind are turned into the body frame
-/// (`Rᵀ v`), the terms summed there, and every wrench turned back (`R F`, `R τ`): the
-/// formulas do not depend on the frame. Buffers: `buffers.previous_flux` as in
-/// [`compute_forces`] (the same history, so the two steps can be mixed on one body); in
-/// water that is not still, `buffers.heights` (one per vertex); in water whose velocity is
-/// not uniform, for the terms that read it, `buffers.water_velocities` and
-/// `buffers.points_ws` (the vertices' world points). `buffers.points_rel` is neither read
-/// nor written (it may be empty): the cut triangles' corners come from the blocks.
-///
-/// Errors as [`compute_forces`], and [`StepError::NoTriangleBlocks`] for a hull without
-/// blocks.
-#[allow(clippy::too_many_arguments)]
-pub fn compute_forces_without_pieces<T: Real, W: WaterSurface<T> + ?Sized>(
-    hull: &Hull<'_, T>,
-    pose: &BodyPose<T>,
-    motion: &BodyMotion<T>,
-    water: &W,
-    time: T,
-    dt: T,
-    fluid: &Fluid<T>,
-    params: &HydrodynamicParams<T>,
-    buffers: &mut StepBuffers<'_, T>,
-) -> Result<WaterForces<T>, StepError> {
-    check_force_inputs(hull, motion, dt, fluid, params, buffers.previous_flux.len())?;
-    let n = hull.vertices().len();
-    let frame = BodyFrame::new(hull, pose)?;
-    let StepBuffers { points_ws, heights, water_velocities, previous_flux, .. } = buffers;
-    // The water's velocity per vertex needs the vertices' world points and heights.
-    let uniform_velocity = water.uniform_velocity();
-    let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
-    let heights = frame.heights(hull, pose, water, time, velocity_per_vertex, points_ws, heights)?;
-    let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
-    let mut breakdown = ForceBreakdown::zero();
-    let sums = if params.needs_pass() {
-        let to_body = frame.rotation.transpose();
-        let water_velocity = match (uniform_velocity, &heights) {
-            (Some(u), _) => WaterVelocity::Uniform(to_body * u),
-            (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
-                check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
-                let velocities = &mut water_velocities[..n];
-                water_velocities_of_wet_triangles(
-                    hull.triangles(),
-                    &points_ws[..n],
-                    per_vertex,
-                    water,
-                    time,
-                    velocities,
-                )?;
-                for u in velocities.iter_mut().filter(|u| u.x.is_finite()) {
-                    *u = to_body * *u;
-                }
-                WaterVelocity::PerVertex(velocities)
-            }
-            _ => WaterVelocity::Uniform(Vector3::zeros()),
-        };
-        let mut body_params = *params;
-        if let Some(air) = &mut body_params.air {
-            air.wind = to_body * air.wind;
-        }
-        let body_motion = BodyMotion {
-            linear_velocity: to_body * motion.linear_velocity,
-            angular_velocity: to_body * motion.angular_velocity,
-            mass: motion.mass,
-        };
-        let mut pass = HydrodynamicPass::new(
-            dt,
-            body_motion,
-            &body_params,
-            hull.properties().area,
-            previous_flux,
-            // The cut triangles' corners come with their batches.
-            &[],
-            water_velocity,
-            to_body * relative_velocity,
-        );
-        let sums = body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut pass);
-        let terms = pass.finish(fluid.density, relative_velocity.norm());
-        set_pass_terms(&mut breakdown, terms.map(|w| frame.to_world((w.force, w.torque))));
-        sums
-    } else {
-        body_lanes::sum_blocks(hull, frame.blocks, &frame.offset, heights, &mut ())
-    };
-    breakdown.hydrostatic = frame.to_world(sums.pressure.wrench(fluid.specific_weight()));
-    breakdown.damping = hull_damping(hull, params, sums.doubled_area, relative_velocity, motion);
-    finish(hull, frame.com_ws, &frame.totals(&sums), breakdown)
-}
-
-/// The whole step with the hydrodynamic forces: hydrostatics plus every term switched on in
-/// `params` ([`crate::hydrodynamics`]), in one pass over the triangles.
-///
-/// `motion` is the body's velocity (world frame) and mass; `dt` (s) the step the slamming
-/// history advances by. With slamming on, `buffers.previous_flux` (one entry per hull
-/// triangle, NaN before the first step) carries the swept-volume rates from one step to the
-/// next. With every term off this is [`compute_hydrostatics`], at the same speed.
-///
-/// Errors as [`compute_hydrostatics`], and on a non-finite motion, a bad `dt` or an invalid
-/// coefficient.
-#[allow(clippy::too_many_arguments)]
-pub fn compute_forces<T: Real, W: WaterSurface<T> + ?Sized>(
-    hull: &Hull<'_, T>,
-    pose: &BodyPose<T>,
-    motion: &BodyMotion<T>,
-    water: &W,
-    time: T,
-    dt: T,
-    fluid: &Fluid<T>,
-    params: &HydrodynamicParams<T>,
-    buffers: &mut StepBuffers<'_, T>,
-) -> Result<WaterForces<T>, StepError> {
-    check_force_inputs(hull, motion, dt, fluid, params, buffers.previous_flux.len())?;
-    let com_ws = prepare_vertices(hull, pose, water, time, buffers)?;
-    let relative_velocity = motion.linear_velocity - water.velocity(&com_ws, time);
-    let mut breakdown = ForceBreakdown::zero();
-    let totals = if params.needs_pass() {
-        let water_velocity = match water.uniform_velocity() {
-            Some(u) => WaterVelocity::Uniform(u),
-            None if params.needs_water_velocity() => {
-                let n = hull.vertices().len();
-                check_len(BufferKind::WaterVelocities, buffers.water_velocities.len(), n)?;
-                let velocities = &mut buffers.water_velocities[..n];
-                water_velocities_of_wet_triangles(
-                    hull.triangles(),
-                    &buffers.points_ws[..n],
-                    &buffers.heights[..n],
-                    water,
-                    time,
-                    velocities,
-                )?;
-                WaterVelocity::PerVertex(velocities)
-            }
-            None => WaterVelocity::Uniform(Vector3::zeros()),
-        };
-        let mut pass = HydrodynamicPass::new(
-            dt,
-            *motion,
-            params,
-            hull.properties().area,
-            buffers.previous_flux,
-            buffers.points_rel,
-            water_velocity,
-            relative_velocity,
-        );
-        let totals = fused_pass(
-            hull.triangles(),
-            buffers.points_rel,
-            buffers.heights,
-            buffers.submerged,
-            buffers.waterline,
-            &mut pass,
-        );
-        set_pass_terms(&mut breakdown, pass.finish(fluid.density, relative_velocity.norm()));
-        totals
-    } else {
-        fused_pass(hull.triangles(), buffers.points_rel, buffers.heights, buffers.submerged, buffers.waterline, &mut ())
-    };
-    let (force, torque) = totals.pressure.wrench(fluid.specific_weight());
-    breakdown.hydrostatic = Wrench { force, torque };
-    breakdown.damping = hull_damping(hull, params, totals.doubled_area, relative_velocity, motion);
-    finish(hull, com_ws, &totals, breakdown)
-}
-
-/// The checks both force steps make before anything is written: the fluid, the
-/// coefficients, the motion, `dt`, and the slamming history's length.
-fn check_force_inputs<T: Real>(
-    hull: &Hull<'_, T>,
-    motion: &BodyMotion<T>,
-    dt: T,
-    fluid: &Fluid<T>,
-    params: &HydrodynamicParams<T>,
-    previous_flux_len: usize,
-) -> Result<(), StepError> {
-    fluid.validate()?;
-    params.validate()?;
-    if !motion.is_valid() {
-        return Err(StepError::NonFiniteMotion);
-    }
-    if !(dt.is_finite() && dt > T::zero()) {
-        return Err(StepError::InvalidTimeStep);
-    }
-    if params.slamming.is_some() {
-        check_len(BufferKind::PreviousFlux, previous_flux_len, hull.triangles().len())?;
-    }
-    Ok(())
-}
-
-/// The per-triangle terms' wrenches, in [`HydrodynamicPass::finish`]'s order, into `breakdown`.
-fn set_pass_terms<T: Real>(breakdown: &mut ForceBreakdown<T>, terms: [Wrench<T>; 5]) {
-    [breakdown.viscous, breakdown.pressure_drag, breakdown.suction, breakdown.slamming, breakdown.air] = terms;
-}
-
-/// Rigid-body damping with the submerged-area ratio `(Σ|c| / 2) / A_hull` (at most 1; zero
-/// for a hull of no area), zero when `params.damping` is off.
-fn hull_damping<T: Real>(
-    hull: &Hull<'_, T>,
-    params: &HydrodynamicParams<T>,
-    doubled_area: T,
-    relative_velocity: Vector3<T>,
-    motion: &BodyMotion<T>,
-) -> Wrench<T> {
-    let Some(damping) = &params.damping else { return Wrench::zero() };
-    let hull_area = hull.properties().area;
-    let ratio = if hull_area > T::zero() { (doubled_area * T::lit(0.5) / hull_area).min(T::one()) } else { T::zero() };
-    damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity)
-}
-
-/// The water's velocity at the vertices of the triangles with a vertex under water (the only
-/// ones that have pieces, so the only ones the pass reads); the other entries are left NaN.
-/// Dry triangles are about half of a floating hull, and in waves the velocity (a sine, a
-/// cosine and an exponential per component) is most of the hydrodynamic cost.
-fn water_velocities_of_wet_triangles<T: Real, W: WaterSurface<T> + ?Sized>(
-    triangles: &[[u32; 3]],
-    points_ws: &[Point3<T>],
-    heights: &[T],
-    water: &W,
-    time: T,
-    velocities: &mut [Vector3<T>],
-) -> Result<(), StepError> {
-    let unneeded = Vector3::repeat(T::lit(f64::NAN));
-    velocities.fill(unneeded);
-    for tri in triangles {
-        let [i, j, k] = tri.map(|v| v as usize);
-        if heights[i] < T::zero() || heights[j] < T::zero() || heights[k] < T::zero() {
-            for v in [i, j, k] {
-                velocities[v] = Vector3::zeros();
-            }
-        }
-    }
-    for (vertex, u) in velocities.iter_mut().enumerate() {
-        if !u.x.is_finite() {
-            continue;
-        }
-        *u = water.velocity_at(&points_ws[vertex], heights[vertex], time);
-        if !u.iter().all(|c| c.is_finite()) {
-            return Err(StepError::NonFiniteWaterVelocity { vertex });
-        }
-    }
-    Ok(())
-}
-
-fn finish<T: Real>(
-    hull: &Hull<'_, T>,
-    com_ws: Point3<T>,
-    totals: &PassTotals<T>,
-    breakdown: ForceBreakdown<T>,
-) -> Result<WaterForces<T>, StepError> {
-    let wetted_area = totals.doubled_area * T::lit(0.5);
-    let total = breakdown.total();
-    let finite = breakdown.kinds().iter().all(|(_, w)| all_finite(w))
-        && all_finite(&total)
-        && wetted_area.is_finite()
-        && totals.waterline_length.is_finite();
-    if !finite {
-        return Err(StepError::NonFiniteResult);
-    }
-    Ok(WaterForces {
-        force: total.force,
-        torque: total.torque,
-        breakdown,
-        center_of_mass: com_ws,
-        wetted_area,
-        hull_area: hull.properties().area,
-        waterline_length: totals.waterline_length,
-        submerged_count: totals.submerged_count,
-        waterline_count: totals.waterline_count,
-    })
-}
-
-/// Owned step buffers sized for one hull, with the counts of the last step.
+/// Owned step buffers sized for one hull, with the pieces of the last step that kept them.
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug)]
 pub struct Scratch<T: nalgebra::Scalar> {
     points_ws: alloc::vec::Vec<Point3<T>>,
-    points_rel: alloc::vec::Vec<Vector3<T>>,
     heights: alloc::vec::Vec<T>,
     water_velocities: alloc::vec::Vec<Vector3<T>>,
-    submerged: alloc::vec::Vec<SubmergedTriangle<T>>,
+    blocks: alloc::vec::Vec<PieceBlock<T>>,
+    cut: alloc::vec::Vec<SubmergedTriangle<T>>,
     waterline: alloc::vec::Vec<WaterlineSegment<T>>,
     previous_flux: alloc::vec::Vec<T>,
-    counts: (usize, usize),
+    counts: PieceCounts,
+    frame: PieceFrame<T>,
+    /// The address and length of the blocks of the hull the pieces were kept for.
+    kept_for: (usize, usize),
 }
 
 #[cfg(feature = "alloc")]
@@ -1018,25 +658,24 @@ impl<T: Real> Scratch<T> {
         let v = hull.vertices().len();
         Self {
             points_ws: alloc::vec![Point3::origin(); v],
-            points_rel: alloc::vec![Vector3::zeros(); v],
             heights: alloc::vec![T::zero(); v],
             water_velocities: alloc::vec![Vector3::zeros(); v],
-            submerged: alloc::vec![SubmergedTriangle::default(); hull.submerged_capacity()],
+            blocks: alloc::vec![PieceBlock::empty(); hull.block_count()],
+            cut: alloc::vec![SubmergedTriangle::default(); hull.submerged_capacity()],
             waterline: alloc::vec![WaterlineSegment::default(); hull.waterline_capacity()],
             previous_flux: alloc::vec![T::lit(f64::NAN); hull.triangles().len()],
-            counts: (0, 0),
+            counts: PieceCounts::default(),
+            frame: PieceFrame::identity(),
+            kept_for: (0, 0),
         }
     }
 
-    /// The buffers as the kernel functions take them.
+    /// The per-step buffers as [`compute`] takes them.
     pub fn buffers(&mut self) -> StepBuffers<'_, T> {
         StepBuffers {
-            points_ws: &mut self.points_ws,
-            points_rel: &mut self.points_rel,
             heights: &mut self.heights,
+            points_ws: &mut self.points_ws,
             water_velocities: &mut self.water_velocities,
-            submerged: &mut self.submerged,
-            waterline: &mut self.waterline,
             previous_flux: &mut self.previous_flux,
         }
     }
@@ -1047,88 +686,88 @@ impl<T: Real> Scratch<T> {
         self.previous_flux.fill(T::lit(f64::NAN));
     }
 
-    /// [`compute_forces`] into these buffers, keeping the slamming history here.
-    #[allow(clippy::too_many_arguments)]
-    pub fn compute_forces<W: WaterSurface<T> + ?Sized>(
+    /// [`compute`] with these buffers and no pieces (the fast path), keeping the slamming
+    /// history here; [`Scratch::submerged`] and [`Scratch::waterline`] are empty afterwards.
+    pub fn compute<W: WaterSurface<T> + ?Sized>(
         &mut self,
         hull: &Hull<'_, T>,
-        pose: &BodyPose<T>,
-        motion: &BodyMotion<T>,
-        water: &W,
-        time: T,
-        dt: T,
-        fluid: &Fluid<T>,
-        params: &HydrodynamicParams<T>,
+        input: &StepInput<'_, T, W>,
     ) -> Result<WaterForces<T>, StepError> {
-        self.counts = (0, 0);
-        let result = compute_forces(hull, pose, motion, water, time, dt, fluid, params, &mut self.buffers())?;
-        self.counts = (result.submerged_count, result.waterline_count);
+        self.compute_into(hull, input, &mut ())
+    }
+
+    /// [`compute`] with these buffers, keeping the pieces here: afterwards
+    /// [`Scratch::submerged`] and [`Scratch::waterline`] hold that step's (empty after an
+    /// error).
+    pub fn compute_with_pieces<W: WaterSurface<T> + ?Sized>(
+        &mut self,
+        hull: &Hull<'_, T>,
+        input: &StepInput<'_, T, W>,
+    ) -> Result<WaterForces<T>, StepError> {
+        self.counts = PieceCounts::default();
+        let mut buffers = StepBuffers {
+            heights: &mut self.heights,
+            points_ws: &mut self.points_ws,
+            water_velocities: &mut self.water_velocities,
+            previous_flux: &mut self.previous_flux,
+        };
+        let mut pieces = PieceBuffers::new(hull, &mut self.blocks, &mut self.cut, &mut self.waterline)?;
+        let result = compute(hull, input, &mut buffers, &mut pieces)?;
+        (self.counts, self.frame, self.kept_for) = (pieces.counts(), *pieces.frame(), identity(hull));
         Ok(result)
     }
 
-    /// [`compute_hydrostatics`] into these buffers; afterwards [`Scratch::submerged`] and
-    /// [`Scratch::waterline`] hold that step's pieces (empty after an error).
-    pub fn compute_hydrostatics<W: WaterSurface<T> + ?Sized>(
+    /// [`compute`] with these buffers and the caller's sink (this scratch's pieces are
+    /// emptied).
+    pub fn compute_into<W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
         &mut self,
         hull: &Hull<'_, T>,
-        pose: &BodyPose<T>,
-        water: &W,
-        time: T,
-        fluid: &Fluid<T>,
+        input: &StepInput<'_, T, W>,
+        pieces: &mut S,
     ) -> Result<WaterForces<T>, StepError> {
-        self.counts = (0, 0);
-        let result = compute_hydrostatics(hull, pose, water, time, fluid, &mut self.buffers())?;
-        self.counts = (result.submerged_count, result.waterline_count);
-        Ok(result)
+        self.counts = PieceCounts::default();
+        compute(hull, input, &mut self.buffers(), pieces)
     }
 
-    /// [`compute_hydrostatics_without_pieces`] with these buffers: the wrench, wetted area and
-    /// waterline length without the pieces ([`Scratch::submerged`] and
-    /// [`Scratch::waterline`] are empty afterwards; in still water [`Scratch::heights`]
-    /// is not updated).
-    pub fn compute_hydrostatics_without_pieces<W: WaterSurface<T> + ?Sized>(
-        &mut self,
-        hull: &Hull<'_, T>,
-        pose: &BodyPose<T>,
-        water: &W,
-        time: T,
-        fluid: &Fluid<T>,
-    ) -> Result<WaterForces<T>, StepError> {
-        self.counts = (0, 0);
-        compute_hydrostatics_without_pieces(hull, pose, water, time, fluid, &mut self.buffers())
+    /// How many submerged triangles and waterline segments the last step kept (without the
+    /// hull: the count of [`Scratch::submerged`]).
+    pub fn piece_counts(&self) -> PieceCounts {
+        let whole = self.blocks[..self.counts.blocks].iter().map(|b| b.len()).sum();
+        PieceCounts { whole, ..self.counts }
     }
 
-    /// [`compute_forces_without_pieces`] with these buffers, keeping the slamming history
-    /// here (the same history as [`Scratch::compute_forces`]'s); [`Scratch::submerged`] and
-    /// [`Scratch::waterline`] are empty afterwards.
-    #[allow(clippy::too_many_arguments)]
-    pub fn compute_forces_without_pieces<W: WaterSurface<T> + ?Sized>(
-        &mut self,
-        hull: &Hull<'_, T>,
-        pose: &BodyPose<T>,
-        motion: &BodyMotion<T>,
-        water: &W,
-        time: T,
-        dt: T,
-        fluid: &Fluid<T>,
-        params: &HydrodynamicParams<T>,
-    ) -> Result<WaterForces<T>, StepError> {
-        self.counts = (0, 0);
-        compute_forces_without_pieces(hull, pose, motion, water, time, dt, fluid, params, &mut self.buffers())
+    /// The submerged triangles of the last step that kept them
+    /// ([`Scratch::compute_with_pieces`]): iterate for [`SubmergedTriangle`]s in the world
+    /// orientation relative to the centre of mass. `hull` is the hull of that step (the
+    /// triangles submerged whole are read from its blocks).
+    ///
+    /// Errors: [`StepError::PiecesOfAnotherHull`] when `hull` is not the one the pieces were
+    /// kept for (no pieces kept reads as none, whatever the hull).
+    pub fn submerged<'s>(&'s self, hull: &Hull<'s, T>) -> Result<Submerged<'s, T>, StepError> {
+        let (blocks, cut) = (&self.blocks[..self.counts.blocks], &self.cut[..self.counts.cut]);
+        if blocks.is_empty() {
+            return Ok(Submerged::new(&[], blocks, cut, self.frame));
+        }
+        match hull.lanes() {
+            Some(lanes) if identity(hull) == self.kept_for => Ok(Submerged::new(lanes, blocks, cut, self.frame)),
+            _ => Err(StepError::PiecesOfAnotherHull),
+        }
     }
 
-    /// The last step's submerged triangles.
-    pub fn submerged(&self) -> &[SubmergedTriangle<T>] {
-        &self.submerged[..self.counts.0]
-    }
-
-    /// The last step's waterline segments.
+    /// The waterline segments of the last step that kept them.
     pub fn waterline(&self) -> &[WaterlineSegment<T>] {
-        &self.waterline[..self.counts.1]
+        &self.waterline[..self.counts.waterline]
     }
 
-    /// The last step's vertex heights above the water, m.
+    /// The vertex heights above the water, m, of the last step in water that is not still
+    /// (still water does not compute them per vertex).
     pub fn heights(&self) -> &[T] {
         &self.heights
     }
+}
+
+/// Which hull's blocks a scratch's pieces refer to: their address and length.
+#[cfg(feature = "alloc")]
+fn identity<T: Real>(hull: &Hull<'_, T>) -> (usize, usize) {
+    hull.lanes().map_or((0, 0), |lanes| (lanes.as_ptr() as usize, lanes.len()))
 }

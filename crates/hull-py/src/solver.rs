@@ -1,11 +1,9 @@
 //! `hull.compute`, `hull.Solver`, `hull.Params`, `hull.Forces`.
 
-use std::collections::HashMap;
-
-use hull_core::hydrodynamics::{AirResistance, Damping, FacePressure, Slamming, ViscousResistance};
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use hull_core::{
-    BodyMotion, BodyPose, Displacement, Fluid, ForceBreakdown, HydrodynamicParams, Real, Scratch, WaterForces,
+    BodyMotion, BodyPose, Displacement, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, Real, Scratch, StepInput,
+    Submerged, WaterForces, WaterlineSegment,
 };
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
@@ -20,35 +18,47 @@ fn array3<'py>(py: Python<'py>, v: &Vector3<f64>) -> Bound<'py, PyArrayDyn<f64>>
     to_numpy(py, v.as_slice())
 }
 
-/// Reads one term of `Params`: None/False off, True the default, a dict overriding fields.
-fn term<'py>(value: Option<&Bound<'py, PyAny>>, name: &str, fields: &[&str]) -> PyResult<Option<HashMap<String, f64>>> {
-    let Some(value) = value else { return Ok(None) };
+/// The names of the hydrodynamic terms, which `Params` takes as keywords.
+fn term_names() -> Vec<&'static str> {
+    ForceKind::ALL.into_iter().filter(|k| k.is_hydrodynamic()).map(ForceKind::name).collect()
+}
+
+/// Applies one keyword of `Params` to `params`: None/False off, True the term's defaults, a
+/// dict overriding its coefficients by name.
+fn set_term(params: &mut HydrodynamicParams<f64>, kind: ForceKind, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    let name = kind.name();
     if value.is_none() {
-        return Ok(None);
+        params.set_on(kind, false);
+        return Ok(());
     }
     if let Ok(flag) = value.extract::<bool>() {
-        return Ok(flag.then(HashMap::new));
+        // True: the defaults, whatever was there.
+        params.set_on(kind, false);
+        params.set_on(kind, flag);
+        return Ok(());
     }
     let dict = value
         .cast::<PyDict>()
         .map_err(|_| argument(format!("{name}: expected None, a bool or a dict of coefficients")))?;
-    let mut out = HashMap::new();
+    params.set_on(kind, false);
+    params.set_on(kind, true);
+    let fields = HydrodynamicParams::<f64>::coefficient_names(kind);
     for (k, v) in dict.iter() {
         let key: String = k.extract().map_err(|_| argument(format!("{name}: keys must be strings")))?;
-        if !fields.contains(&key.as_str()) {
-            return Err(argument(format!("{name}: unknown coefficient {key:?} (expected one of {fields:?})")));
-        }
         let x: f64 = v.extract().map_err(|_| argument(format!("{name}.{key}: expected a number")))?;
         let x = scalar(x, &format!("{name}.{key}"))?;
-        out.insert(key, x);
+        params
+            .set_coefficient(kind, &key, x)
+            .map_err(|_| argument(format!("{name}: unknown coefficient {key:?} (expected one of {fields:?})")))?;
     }
-    Ok(Some(out))
+    Ok(())
 }
 
 /// Which hydrodynamic forces act, and their coefficients (see `hull_core::hydrodynamics`).
 ///
-/// Each keyword takes `None`/`False` (off), `True` (the documented defaults) or a dict of
-/// coefficients overriding the defaults.
+/// Each keyword (a hydrodynamic force kind's name) takes `None`/`False` (off), `True` (the
+/// documented defaults) or a dict of coefficients overriding the defaults. A kind not given
+/// keeps its default: on, except damping.
 #[pyclass(module = "hull._hull", frozen)]
 #[derive(Clone)]
 pub struct Params(pub HydrodynamicParams<f64>);
@@ -56,56 +66,16 @@ pub struct Params(pub HydrodynamicParams<f64>);
 #[pymethods]
 impl Params {
     #[new]
-    #[pyo3(signature = (*, damping = None, viscous = None, pressure_drag = None, suction = None, slamming = None, air = None))]
-    fn py_new(
-        damping: Option<&Bound<'_, PyAny>>,
-        viscous: Option<&Bound<'_, PyAny>>,
-        pressure_drag: Option<&Bound<'_, PyAny>>,
-        suction: Option<&Bound<'_, PyAny>>,
-        slamming: Option<&Bound<'_, PyAny>>,
-        air: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        let d = HydrodynamicParams::<f64>::default();
-        let get = |m: &HashMap<String, f64>, k: &str, default: f64| m.get(k).copied().unwrap_or(default);
-        let params = HydrodynamicParams {
-            damping: term(damping, "damping", &["linear", "linear_quadratic", "angular", "angular_quadratic"])?.map(
-                |m| Damping {
-                    linear: get(&m, "linear", 0.0),
-                    linear_quadratic: get(&m, "linear_quadratic", 0.0),
-                    angular: get(&m, "angular", 0.0),
-                    angular_quadratic: get(&m, "angular_quadratic", 0.0),
-                },
-            ),
-            viscous: default_on(viscous, "viscous", &["kinematic_viscosity", "form_factor", "min_reynolds"])?.map(
-                |m| {
-                    let x = d.viscous.unwrap();
-                    ViscousResistance {
-                        kinematic_viscosity: get(&m, "kinematic_viscosity", x.kinematic_viscosity),
-                        form_factor: get(&m, "form_factor", x.form_factor),
-                        min_reynolds: get(&m, "min_reynolds", x.min_reynolds),
-                    }
-                },
-            ),
-            pressure_drag: default_on(pressure_drag, "pressure_drag", FACE_FIELDS)?
-                .map(|m| face(&m, d.pressure_drag.unwrap())),
-            suction: default_on(suction, "suction", FACE_FIELDS)?.map(|m| face(&m, d.suction.unwrap())),
-            slamming: default_on(slamming, "slamming", &["max_acceleration", "power", "stopping_time"])?.map(|m| {
-                let x = d.slamming.unwrap();
-                Slamming {
-                    max_acceleration: get(&m, "max_acceleration", x.max_acceleration),
-                    power: get(&m, "power", x.power),
-                    stopping_time: get(&m, "stopping_time", x.stopping_time),
-                }
-            }),
-            air: default_on(air, "air", &["density", "coefficient"])?.map(|m| {
-                let x = d.air.unwrap();
-                AirResistance {
-                    density: get(&m, "density", x.density),
-                    coefficient: get(&m, "coefficient", x.coefficient),
-                    wind: x.wind,
-                }
-            }),
-        };
+    #[pyo3(signature = (**terms))]
+    fn py_new(terms: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut params = HydrodynamicParams::<f64>::default();
+        for (key, value) in terms.into_iter().flat_map(|t| t.iter()) {
+            let name: String = key.extract()?;
+            let kind = ForceKind::from_name(&name).filter(|k| k.is_hydrodynamic()).ok_or_else(|| {
+                argument(format!("Params: unknown term {name:?} (expected one of {:?})", term_names()))
+            })?;
+            set_term(&mut params, kind, &value)?;
+        }
         params.validate().map_err(step)?;
         Ok(Self(params))
     }
@@ -119,43 +89,27 @@ impl Params {
     /// Which terms are on.
     #[getter]
     fn enabled(&self) -> Vec<&'static str> {
-        let p = &self.0;
-        [
-            ("damping", p.damping.is_some()),
-            ("viscous", p.viscous.is_some()),
-            ("pressure_drag", p.pressure_drag.is_some()),
-            ("suction", p.suction.is_some()),
-            ("slamming", p.slamming.is_some()),
-            ("air", p.air.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(n, on)| on.then_some(n))
-        .collect()
+        ForceKind::ALL.into_iter().filter(|k| k.is_hydrodynamic() && self.0.is_on(*k)).map(ForceKind::name).collect()
+    }
+
+    /// The coefficients of each term that is on, by name: `{"viscous": {"form_factor": 0.0, …}, …}`.
+    #[getter]
+    fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for kind in ForceKind::ALL.into_iter().filter(|k| k.is_hydrodynamic() && self.0.is_on(*k)) {
+            let term = PyDict::new(py);
+            for name in HydrodynamicParams::<f64>::coefficient_names(kind) {
+                if let Some(value) = self.0.coefficient(kind, name) {
+                    term.set_item(*name, value)?;
+                }
+            }
+            out.set_item(kind.name(), term)?;
+        }
+        Ok(out)
     }
 
     fn __repr__(&self) -> String {
         format!("Params(enabled={:?})", self.enabled())
-    }
-}
-
-const FACE_FIELDS: &[&str] = &["linear", "quadratic", "falloff", "reference_speed"];
-
-/// A pressure-drag or suction term: the defaults `x` overridden by `m`.
-fn face(m: &HashMap<String, f64>, x: FacePressure<f64>) -> FacePressure<f64> {
-    let get = |k: &str, default: f64| m.get(k).copied().unwrap_or(default);
-    FacePressure {
-        linear: get("linear", x.linear),
-        quadratic: get("quadratic", x.quadratic),
-        falloff: get("falloff", x.falloff),
-        reference_speed: get("reference_speed", x.reference_speed),
-    }
-}
-
-/// Like [`term`] but `None` (not given) means the default is on.
-fn default_on(value: Option<&Bound<'_, PyAny>>, name: &str, fields: &[&str]) -> PyResult<Option<HashMap<String, f64>>> {
-    match value {
-        None => Ok(Some(HashMap::new())),
-        Some(v) => term(Some(v), name, fields),
     }
 }
 
@@ -193,15 +147,23 @@ pub struct Forces {
     wetted_area: f64,
     waterline_length: f64,
     displaced_volume: f64,
-    center_of_buoyancy: Point3<f64>,
+    /// `None` when the step kept no pieces (the centre needs them).
+    center_of_buoyancy: Option<Point3<f64>>,
     center_of_mass: Point3<f64>,
+    /// Whether the step kept its pieces (`submerged`, `depths`, `waterline` are empty else).
+    pieces: bool,
     submerged: Vec<f64>,
     depths: Vec<f64>,
     waterline: Vec<f64>,
 }
 
 impl Forces {
-    pub fn new(out: &WaterForces<f64>, scratch: &Scratch<f64>) -> Self {
+    pub fn new(
+        out: &WaterForces<f64>,
+        pieces: Submerged<'_, f64>,
+        waterline: &[WaterlineSegment<f64>],
+        specific_weight: f64,
+    ) -> Self {
         Self::from_parts(
             out.force,
             out.torque,
@@ -209,11 +171,15 @@ impl Forces {
             out.wetted_area,
             out.waterline_length,
             out.center_of_mass,
-            [scratch],
+            specific_weight,
+            Some([(pieces, waterline)]),
         )
     }
 
-    /// From any scalar's results (the rapier world runs in `f32`).
+    /// From any scalar's results (the rapier world runs in `f32`); `pieces` holds each hull's
+    /// submerged triangles and waterline if the step kept them. Without them the displaced volume comes from the
+    /// hydrostatic force, `V = F_y / (ρ g)` (the same sum as the pieces', `−Σ c_y Σd / 6`),
+    /// and the centre of buoyancy is not known.
     #[allow(clippy::too_many_arguments)]
     pub fn from_parts<'a, T: Real>(
         force: Vector3<T>,
@@ -222,7 +188,8 @@ impl Forces {
         wetted_area: T,
         waterline_length: T,
         center_of_mass: Point3<T>,
-        scratches: impl IntoIterator<Item = &'a Scratch<T>>,
+        specific_weight: f64,
+        pieces: Option<impl IntoIterator<Item = (Submerged<'a, T>, &'a [WaterlineSegment<T>])>>,
     ) -> Self {
         let f = |v: Vector3<T>| v.map(Real::to_f64);
         let (force, torque, wetted_area, waterline_length) =
@@ -231,22 +198,28 @@ impl Forces {
         let g = center_of_mass;
         let (mut submerged, mut depths, mut waterline) = (Vec::new(), Vec::new(), Vec::new());
         let (mut volume, mut moment) = (0.0, Vector3::zeros());
-        for scratch in scratches {
-            for t in scratch.submerged() {
+        let kept = pieces.is_some();
+        for (submerged_pieces, segments) in pieces.into_iter().flatten() {
+            for t in submerged_pieces {
                 submerged
                     .extend(t.points.iter().flat_map(|p| [g.x + p.x.to_f64(), g.y + p.y.to_f64(), g.z + p.z.to_f64()]));
                 depths.extend(t.depths.map(Real::to_f64));
             }
-            for s in scratch.waterline() {
+            for s in segments {
                 waterline
                     .extend(s.points.iter().flat_map(|p| [g.x + p.x.to_f64(), g.y + p.y.to_f64(), g.z + p.z.to_f64()]));
             }
-            let d = Displacement::from_submerged(scratch.submerged());
+            let d = Displacement::from_submerged(submerged_pieces);
             volume += d.volume.to_f64();
             moment += f(d.center) * d.volume.to_f64();
         }
-        let center = if volume != 0.0 { g + moment / volume } else { g };
-        let breakdown = breakdown.kinds().map(|(n, w)| (n, Wrench { force: f(w.force), torque: f(w.torque) })).to_vec();
+        let center = kept.then(|| if volume != 0.0 { g + moment / volume } else { g });
+        if !kept {
+            let hydrostatic = breakdown[ForceKind::Hydrostatic].force.y.to_f64();
+            volume = if specific_weight > 0.0 { hydrostatic / specific_weight } else { 0.0 };
+        }
+        let breakdown =
+            breakdown.iter().map(|(k, w)| (k.name(), Wrench { force: f(w.force), torque: f(w.torque) })).collect();
         Self {
             force,
             torque,
@@ -256,10 +229,24 @@ impl Forces {
             displaced_volume: volume,
             center_of_buoyancy: center,
             center_of_mass,
+            pieces: kept,
             submerged,
             depths,
             waterline,
         }
+    }
+}
+
+/// The error for reading the pieces of a step that kept none.
+fn no_pieces(what: &str) -> PyErr {
+    crate::errors::StepError::new_err(format!(
+        "Forces.{what} needs the submerged triangles, and this step kept none: set body.keep_pieces = True"
+    ))
+}
+
+impl Forces {
+    fn require_pieces(&self, what: &str) -> PyResult<()> {
+        if self.pieces { Ok(()) } else { Err(no_pieces(what)) }
     }
 }
 
@@ -275,8 +262,7 @@ impl Forces {
     fn torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
         array3(py, &self.torque)
     }
-    /// Force and torque per kind: hydrostatic, damping, viscous, pressure_drag, suction,
-    /// slamming, air.
+    /// Force and torque per kind (the names of `hull.FORCE_KINDS`, in that order).
     #[getter]
     fn breakdown<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -303,8 +289,9 @@ impl Forces {
     }
     /// Centre of buoyancy, world, m (flat water; see `displaced_volume`).
     #[getter]
-    fn center_of_buoyancy<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        array3(py, &self.center_of_buoyancy.coords)
+    fn center_of_buoyancy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let center = self.center_of_buoyancy.ok_or_else(|| no_pieces("center_of_buoyancy"))?;
+        Ok(array3(py, &center.coords))
     }
     /// The centre of mass the torques are about, world, m.
     #[getter]
@@ -314,16 +301,19 @@ impl Forces {
     /// Submerged triangles, world, `(k, 3, 3)`, m.
     #[getter]
     fn submerged_triangles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        self.require_pieces("submerged_triangles")?;
         self.submerged.to_pyarray(py).reshape(vec![self.submerged.len() / 9, 3, 3])
     }
     /// Depth below the water at each corner of the submerged triangles, `(k, 3)`, m.
     #[getter]
     fn submerged_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        self.require_pieces("submerged_depths")?;
         self.depths.to_pyarray(py).reshape(vec![self.depths.len() / 3, 3])
     }
     /// Waterline segments, world, `(s, 2, 3)`, m.
     #[getter]
     fn waterline<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        self.require_pieces("waterline")?;
         self.waterline.to_pyarray(py).reshape(vec![self.waterline.len() / 6, 2, 3])
     }
     fn __repr__(&self) -> String {
@@ -413,8 +403,8 @@ pub struct Solver {
 }
 
 impl Solver {
-    /// One step at `pose`; with `pieces` false (the batch, which returns the forces alone)
-    /// the step without submerged triangles: the same forces to rounding, faster.
+    /// One step at `pose`; with `pieces` the submerged triangles and waterline are kept for
+    /// `Forces` (the batch, which returns the forces alone, keeps none: the same forces).
     fn step(
         &mut self,
         water: &Water,
@@ -422,16 +412,16 @@ impl Solver {
         m: &Motion,
         pieces: bool,
     ) -> Result<WaterForces<f64>, hull_core::StepError> {
-        let body = BodyPose::new(pose, m.center_of_mass);
         let motion =
             BodyMotion { linear_velocity: m.linear_velocity, angular_velocity: m.angular_velocity, mass: m.mass };
+        let input = StepInput::new(BodyPose::new(pose, m.center_of_mass), &water.surface)
+            .time(m.time)
+            .dt(m.dt)
+            .motion(motion)
+            .fluid(fluid(water))
+            .params(m.params);
         let hull = self.hull.inner.as_hull();
-        let (surface, fluid, scratch) = (&water.surface, fluid(water), &mut self.scratch);
-        if pieces {
-            scratch.compute_forces(&hull, &body, &motion, surface, m.time, m.dt, &fluid, &m.params)
-        } else {
-            scratch.compute_forces_without_pieces(&hull, &body, &motion, surface, m.time, m.dt, &fluid, &m.params)
-        }
+        if pieces { self.scratch.compute_with_pieces(&hull, &input) } else { self.scratch.compute(&hull, &input) }
     }
 }
 
@@ -468,7 +458,8 @@ impl Solver {
             crate::arrays::rotation(rotation, "rotation")?,
         );
         let out = py.detach(|| self.step(water, pose, &m, true)).map_err(step)?;
-        Ok(Forces::new(&out, &self.scratch))
+        let pieces = self.scratch.submerged(&self.hull.inner.as_hull()).map_err(step)?;
+        Ok(Forces::new(&out, pieces, self.scratch.waterline(), fluid(water).specific_weight()))
     }
 
     /// The forces at many poses without a Python loop: `positions` `(N, 3)`, `rotations`

@@ -52,38 +52,7 @@ impl World {
 }
 
 fn params32(p: &HydrodynamicParams<f64>) -> HydrodynamicParams<f32> {
-    let f = |x: f64| x as f32;
-    let face = |d: hull_core::hydrodynamics::FacePressure<f64>| hull_core::hydrodynamics::FacePressure {
-        linear: f(d.linear),
-        quadratic: f(d.quadratic),
-        falloff: f(d.falloff),
-        reference_speed: f(d.reference_speed),
-    };
-    HydrodynamicParams {
-        damping: p.damping.map(|d| hull_core::hydrodynamics::Damping {
-            linear: f(d.linear),
-            linear_quadratic: f(d.linear_quadratic),
-            angular: f(d.angular),
-            angular_quadratic: f(d.angular_quadratic),
-        }),
-        viscous: p.viscous.map(|v| hull_core::hydrodynamics::ViscousResistance {
-            kinematic_viscosity: f(v.kinematic_viscosity),
-            form_factor: f(v.form_factor),
-            min_reynolds: f(v.min_reynolds),
-        }),
-        pressure_drag: p.pressure_drag.map(face),
-        suction: p.suction.map(face),
-        slamming: p.slamming.map(|s| hull_core::hydrodynamics::Slamming {
-            max_acceleration: f(s.max_acceleration),
-            power: f(s.power),
-            stopping_time: f(s.stopping_time),
-        }),
-        air: p.air.map(|a| hull_core::hydrodynamics::AirResistance {
-            density: f(a.density),
-            coefficient: f(a.coefficient),
-            wind: a.wind.map(f),
-        }),
-    }
+    p.cast()
 }
 
 /// The time series of a run: `time` `(T,)` and per body `(T, B, …)` arrays.
@@ -275,7 +244,10 @@ impl World {
         let handle = floating
             .insert(&world.bodies, &world.colliders, body, HullSource::Shared(mesh32))
             .map_err(|e| argument(e.to_string()))?;
-        floating.get_mut(handle).expect("just inserted").params = params.as_ref().map(params32);
+        let fb = floating.get_mut(handle).expect("just inserted");
+        fb.params = params.as_ref().map(params32);
+        // Python reads the pieces (`Body.forces`, the recordings): kept unless switched off.
+        fb.keep_pieces = true;
         this.entries.push(Entry { body, floating: handle });
         Ok(Body { world: slf.clone().unbind(), index: this.entries.len() - 1 })
     }
@@ -506,9 +478,10 @@ impl Body {
     }
 
     /// Whether the steps build the submerged triangles and waterline segments of this body
-    /// (`forces.submerged_triangles`, `forces.waterline`, the recording's wetted surface).
-    /// `True` by default; `False` skips them (the forces, wetted area and waterline length
-    /// are the same to rounding) and steps the body faster.
+    /// (`forces.submerged_triangles`, `forces.waterline`, `forces.center_of_buoyancy`, the
+    /// recording's wetted surface). `True` by default in Python; `False` skips them (the
+    /// forces, wetted area and waterline length are the same, from the same pass) and steps
+    /// the body faster.
     #[getter]
     fn get_keep_pieces(&self, py: Python<'_>) -> PyResult<bool> {
         self.with(py, |w, e| Ok(w.floating.get(e.floating).is_none_or(|b| b.keep_pieces)))
@@ -538,7 +511,7 @@ impl Body {
             let fb = w.floating.get(e.floating).expect("registered");
             fb.status().map_err(|reason| crate::errors::StepError::new_err(reason.to_string()))?;
             let f = fb.forces();
-            let scratches: Vec<_> = fb.parts().iter().map(|p| p.scratch()).collect();
+            let pieces: Vec<_> = fb.parts().iter().map(|p| (p.submerged(), p.waterline())).collect();
             Ok(Forces::from_parts(
                 f.force,
                 f.torque,
@@ -546,7 +519,8 @@ impl Body {
                 f.wetted_area,
                 f.waterline_length,
                 f.center_of_mass,
-                scratches,
+                w.floating.fluid.specific_weight() as f64,
+                fb.keep_pieces.then_some(pieces),
             ))
         })
     }

@@ -97,3 +97,38 @@ def test_load_reads_a_mesh_file(tmp_path: object) -> None:
     assert h.volume == pytest.approx(6.0, rel=1e-6)
     with pytest.raises(hull.MeshError):
         hull.Hull.load(str(pathlib.Path(str(tmp_path)) / "missing.stl"))
+
+
+def test_every_force_kind_reaches_python() -> None:
+    # One list of kinds (hull-core's ForceKind): the breakdown, Params' keywords (at run time
+    # and in the stubs) and `enabled` follow it, so a kind added there cannot go missing here.
+    import pathlib
+
+    kinds = hull.FORCE_KINDS
+    assert kinds[0] == "hydrostatic" and len(set(kinds)) == len(kinds)
+    terms = kinds[1:]
+    box = hull.Hull.from_trimesh(trimesh.creation.box(extents=(2.0, 1.0, 1.0)))
+    f = hull.compute(box, hull.FlatWater(0.0), (0.0, 0.1, 0.0), (0.0, 0.0, 0.0, 1.0), linear_velocity=(1.0, 0.0, 0.0))
+    assert tuple(f.breakdown) == kinds
+    every = hull.Params(**{t: True for t in terms})
+    assert every.enabled == list(terms)
+    assert set(every.coefficients) == set(terms)
+    assert hull.Params(**{t: False for t in terms}).enabled == []
+    with pytest.raises(hull.ArgumentError, match="expected one of"):
+        hull.Params(buoyancy=True)
+    # The stubs name every term as a keyword of Params, and nothing else.
+    stub = pathlib.Path(hull.__file__).with_name("_hull.pyi").read_text()
+    block = stub[stub.index("class Params:") :]
+    block = block[: block.index(") -> \"Params\": ...")]
+    keywords = [line.split(":")[0].strip() for line in block.splitlines() if line.strip().endswith("= ...,")]
+    assert keywords == list(terms), keywords
+
+
+def test_params_coefficients_by_name() -> None:
+    p = hull.Params(viscous={"form_factor": 0.2}, damping={"linear": 50.0})
+    assert p.coefficients["viscous"]["form_factor"] == 0.2
+    assert p.coefficients["damping"]["linear"] == 50.0
+    assert p.coefficients["damping"]["angular"] == 0.0
+    assert "suction" in p.enabled
+    with pytest.raises(hull.ArgumentError, match="kinematic_viscosity"):
+        hull.Params(viscous={"viscosity": 1e-6})

@@ -45,25 +45,31 @@ def test_teleport_and_velocity_setters() -> None:
 
 
 def test_a_body_without_pieces_floats_as_one_with_them() -> None:
-    # Two cubes, one with keep_pieces off: the same forces to f32 rounding at the first step,
-    # the same draft once settled, and no pieces for the second.
-    world = hull.World(water=hull.FlatWater(0.0, density=1000.0))
+    # Two cubes in two worlds, one with keep_pieces off: the pieces come from the same pass as
+    # the forces, so the forces and the motion are the same bit for bit; the second has no
+    # pieces, and asking for them says how to get them.
     params = hull.Params(damping={"linear": 800.0, "angular": 130.0})
-    a = world.add_body(cube(), 600.0, position=(0.0, 0.3, 0.0), params=params)
-    b = world.add_body(cube(), 600.0, position=(3.0, 0.3, 0.0), params=params)
+    worlds = [hull.World(water=hull.FlatWater(0.0, density=1000.0)) for _ in range(2)]
+    a, b = (w.add_body(cube(), 600.0, position=(0.0, 0.3, 0.0), params=params) for w in worlds)
     assert a.keep_pieces and b.keep_pieces
     b.keep_pieces = False
     assert not b.keep_pieces
-    world.step(1)
+    for w in worlds:
+        w.step(1)
     fa, fb = a.forces, b.forces
-    np.testing.assert_allclose(fb.force, fa.force, rtol=1e-5, atol=1e-2)
-    assert fb.wetted_area == pytest.approx(fa.wetted_area, rel=1e-5)
-    assert fb.waterline_length == pytest.approx(fa.waterline_length, rel=1e-5)
-    assert len(fa.submerged_triangles) > 0 and len(fb.submerged_triangles) == 0
-    world.run(40.0)
-    # Settled (every term but the hydrostatics vanishes at rest): the same Archimedes draft.
-    assert 0.5 - b.position[1] == pytest.approx(0.5 - a.position[1], abs=1e-3)
-    assert b.forces.force[1] == pytest.approx(a.forces.force[1], rel=1e-3)
+    np.testing.assert_array_equal(fb.force, fa.force)
+    np.testing.assert_array_equal(fb.torque, fa.torque)
+    assert fb.wetted_area == fa.wetted_area and fb.waterline_length == fa.waterline_length
+    assert fb.displaced_volume == pytest.approx(fa.displaced_volume, rel=1e-5)
+    assert len(fa.submerged_triangles) > 0
+    for name in ("submerged_triangles", "submerged_depths", "waterline", "center_of_buoyancy"):
+        with pytest.raises(hull.StepError, match="keep_pieces"):
+            getattr(fb, name)
+    for w in worlds:
+        w.run(40.0)
+    # Settled: the same Archimedes draft, and the same bits all along.
+    np.testing.assert_array_equal(b.position, a.position)
+    np.testing.assert_array_equal(b.rotation, a.rotation)
     assert b.forces.breakdown["hydrostatic"].force[1] == pytest.approx(600.0 * 9.81, rel=2e-3)
 
 

@@ -7,6 +7,7 @@
 
 mod common;
 
+use hull_core::ForceKind;
 use hull_core::water::SeaState;
 use hull_rapier::FloatingBodySet;
 use rapier3d::prelude::*;
@@ -24,6 +25,7 @@ fn main() {
         "{:>6}  {:>9}  {:>9}  {:>9}  {:>10}  {:>10}  {:>11}",
         "t s", "speed m/s", "heel deg", "pitch deg", "heading", "wetted m²", "max slam N"
     );
+    recording.keep_pieces(&mut floating);
     let dt = world.integration_parameters.dt;
     let mut max_slam = 0.0f32;
     for step in 0..=(120.0 / dt) as usize {
@@ -34,7 +36,7 @@ fn main() {
         floating.update_world(&mut world, &sea);
         world.step();
         recording.record(t + dt, &world, &floating, &sea);
-        max_slam = max_slam.max(floating.get(handle).unwrap().forces().breakdown.slamming.force.norm());
+        max_slam = max_slam.max(floating.get(handle).unwrap().forces().breakdown[ForceKind::Slamming].force.norm());
         if step % (5.0 / dt).round() as usize == 0 {
             let rb = &world.bodies[body];
             let (heel, pitch) = common::heel_and_pitch(rb);

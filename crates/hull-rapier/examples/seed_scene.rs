@@ -54,6 +54,7 @@ fn main() {
     let water = FlatWater::new(0.0);
     let seconds = 60.0;
     let steps = (seconds / world.integration_parameters.dt) as usize;
+    recording.keep_pieces(&mut floating);
     for step in 0..steps {
         floating.update_world(&mut world, &water);
         world.step();

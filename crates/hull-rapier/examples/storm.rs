@@ -40,6 +40,7 @@ fn main() {
     let dt = world.integration_parameters.dt;
     let (mut water_time, mut step_time) = (0.0f64, 0.0f64);
     let report = (10.0 / dt).round() as usize;
+    recording.keep_pieces(&mut floating);
     for step in 1..=(60.0 / dt) as usize {
         let start = Instant::now();
         floating.update_world(&mut world, &sea);

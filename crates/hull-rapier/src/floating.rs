@@ -6,8 +6,8 @@ use hull_core::hydrodynamics::damping_wrench;
 use hull_core::nalgebra::{Point3, Vector3};
 use hull_core::water::WaterSurface;
 use hull_core::{
-    BodyMotion, BodyPose, Fluid, ForceBreakdown, HydrodynamicParams, OwnedHull, Scratch, SubmergedTriangle,
-    WaterForces, WaterlineSegment, Wrench,
+    BodyMotion, BodyPose, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput,
+    Submerged, WaterForces, WaterlineSegment, Wrench,
 };
 use rapier3d::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d::geometry::ColliderSet;
@@ -50,8 +50,9 @@ impl HullPart {
 
     /// The last update's submerged triangles, corners relative to the centre of mass (world
     /// orientation): add [`FloatingBody::center_of_mass`] for world positions.
-    pub fn submerged(&self) -> &[SubmergedTriangle<f32>] {
-        self.scratch.submerged()
+    pub fn submerged(&self) -> Submerged<'_, f32> {
+        // The scratch's pieces were kept for this mesh, or none were.
+        self.scratch.submerged(&self.mesh.as_hull()).unwrap_or_else(|_| Submerged::empty())
     }
 
     /// The last update's waterline segments, relative to the centre of mass.
@@ -119,15 +120,13 @@ pub struct FloatingBody {
     pub rudders: Vec<Rudder>,
     /// Hydrodynamic parameters for this body; `None` uses the set's.
     pub params: Option<HydrodynamicParams<f32>>,
-    /// Whether the updates write the submerged triangles and waterline segments
+    /// Whether the updates keep the submerged triangles and waterline segments
     /// ([`HullPart::submerged`], [`FloatingBody::submerged_triangles_ws`], the recorder's
-    /// wetted surface and triangle count; its draft then comes from the vertices). On by
-    /// default. Off, the updates use the
-    /// solver's steps without pieces (`compute_forces_without_pieces`: the same forces to
-    /// rounding) and those are empty; the forces, wetted area and waterline length are
-    /// still there. It pays for bodies with the hydrostatics and damping only (about 1.5×
-    /// for 1.5k-triangle boats in still water); with every hydrodynamic term on it costs
-    /// about the same (BENCHMARKS.md).
+    /// wetted surface and triangle count). **Off by default**: the step then hands its pieces
+    /// to no sink and runs at the speed of the forces alone; the forces, wetted area and
+    /// waterline length are the same either way (the same pass computes them). Switch it on
+    /// for the bodies whose wetted surface you draw or record; it costs up to about 1.5× the
+    /// step (BENCHMARKS.md).
     pub keep_pieces: bool,
     applied: Wrench<f32>,
     forces: BodyForces,
@@ -219,39 +218,30 @@ impl FloatingBody {
         let angular_velocity = convert::vector(rb.angvel());
         let com_ws = pose.center_of_mass_ws();
         // Damping acts on the body once, with the wetted ratio of all hulls; each hull gets
-        // the slamming mass share of its area.
+        // the slamming mass share of its area. Every other kind is summed over the hulls as
+        // the solver returns it.
         let per_hull = HydrodynamicParams { damping: None, ..params };
+        let input = StepInput::new(pose, water).time(time).dt(dt).fluid(*fluid).params(per_hull);
         let mut out = BodyForces::zero(com_ws, self.hull_area);
         for part in &mut self.parts {
             let share = part.mesh.properties().area / self.hull_area;
-            let motion = BodyMotion { linear_velocity, angular_velocity, mass: rb.mass() * share };
+            let input = input.motion(BodyMotion { linear_velocity, angular_velocity, mass: rb.mass() * share });
             let hull = part.mesh.as_hull();
             let result = if self.keep_pieces {
-                part.scratch.compute_forces(&hull, &pose, &motion, water, time, dt, fluid, &per_hull)
+                part.scratch.compute_with_pieces(&hull, &input)
             } else {
-                part.scratch.compute_forces_without_pieces(&hull, &pose, &motion, water, time, dt, fluid, &per_hull)
+                part.scratch.compute(&hull, &input)
             };
             part.last = result.ok();
             let forces = result.map_err(SkipReason::Solver)?;
-            let b = &mut out.breakdown;
-            for (sum, add) in [
-                (&mut b.hydrostatic, forces.breakdown.hydrostatic),
-                (&mut b.viscous, forces.breakdown.viscous),
-                (&mut b.pressure_drag, forces.breakdown.pressure_drag),
-                (&mut b.suction, forces.breakdown.suction),
-                (&mut b.slamming, forces.breakdown.slamming),
-                (&mut b.air, forces.breakdown.air),
-            ] {
-                sum.force += add.force;
-                sum.torque += add.torque;
-            }
+            out.breakdown += forces.breakdown;
             out.wetted_area += forces.wetted_area;
             out.waterline_length += forces.waterline_length;
         }
         if let Some(damping) = &params.damping {
             let ratio = (out.wetted_area / self.hull_area).min(1.0);
             let relative = linear_velocity - water.velocity(&com_ws, time);
-            out.breakdown.damping = damping_wrench(damping, ratio, relative, angular_velocity);
+            out.breakdown[ForceKind::Damping] = damping_wrench(damping, ratio, relative, angular_velocity);
         }
         for thruster in &self.thrusters {
             let w = thruster.wrench(&isometry, &com_ws, water, time);
@@ -380,7 +370,7 @@ impl FloatingBodySet {
             thrusters: Vec::new(),
             rudders: Vec::new(),
             params: None,
-            keep_pieces: true,
+            keep_pieces: false,
             applied: Wrench::zero(),
             forces: BodyForces::zero(com, hull_area),
             status: Ok(()),

@@ -62,3 +62,9 @@ pub use propulsion::{Rudder, Thruster};
 
 pub use hull_core;
 pub use rapier3d;
+
+/// The crate README's code blocks (the recording one needs the `mcap` feature), compiled
+/// and run as doctests so that they cannot rot.
+#[doc = include_str!("../README.md")]
+#[cfg(all(doctest, feature = "mcap"))]
+pub struct ReadmeDoctests;

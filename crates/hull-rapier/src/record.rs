@@ -48,10 +48,9 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
-use hull_core::WaterForces;
-use hull_core::hydrodynamics::ForceBreakdown;
 use hull_core::nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use hull_core::water::WaterSurface;
+use hull_core::{ForceBreakdown, ForceKind, WaterForces};
 use mcap::records::MessageHeader;
 use rapier3d::dynamics::RigidBodySet;
 use serde_json::{Value, json};
@@ -633,30 +632,34 @@ fn wetted_entity(out: &mut String, stamp: Stamp, name: &str, body: &FloatingBody
     });
 }
 
-/// The colour of each force kind's arrow, in [`ForceBreakdown::kinds`] order, then the
-/// propulsion's and the total's.
-const KIND_COLORS: [[f32; 3]; 9] = [
-    [0.1, 0.5, 1.0], // hydrostatic
-    [0.6, 0.6, 0.6], // damping
-    [0.2, 0.8, 0.3], // viscous
-    [1.0, 0.5, 0.0], // pressure drag
-    [0.8, 0.2, 0.8], // suction
-    [1.0, 0.1, 0.1], // slamming
-    [0.9, 0.9, 0.2], // air
-    [0.0, 0.9, 0.9], // propulsion
-    [1.0, 1.0, 1.0], // total
-];
+/// The colour of each force kind's arrow. A kind added to hull-core after this list gets
+/// the fallback colour, never no arrow.
+fn kind_color(kind: ForceKind) -> [f32; 3] {
+    match kind {
+        ForceKind::Hydrostatic => [0.1, 0.5, 1.0],
+        ForceKind::Damping => [0.6, 0.6, 0.6],
+        ForceKind::Viscous => [0.2, 0.8, 0.3],
+        ForceKind::PressureDrag => [1.0, 0.5, 0.0],
+        ForceKind::Suction => [0.8, 0.2, 0.8],
+        ForceKind::Slamming => [1.0, 0.1, 0.1],
+        ForceKind::Air => [0.9, 0.9, 0.2],
+        _ => [0.5, 0.3, 0.1],
+    }
+}
+
+/// The propulsion's arrow colour, and the total's.
+const PROPULSION_COLOR: [f32; 3] = [0.0, 0.9, 0.9];
+const TOTAL_COLOR: [f32; 3] = [1.0, 1.0, 1.0];
 
 fn force_entity(out: &mut String, stamp: Stamp, name: &str, body: &FloatingBody, scale: f32) {
     let forces = body.forces();
     let g = forces.center_of_mass;
-    let kinds = forces.breakdown.kinds();
     push_entity(out, stamp, WORLD_FRAME, &format!("{name}/forces"), false, &["arrows"], |out| {
         out.push_str(r#","arrows":["#);
-        let all =
-            kinds.iter().map(|(_, w)| w.force).chain([forces.propulsion.force, forces.force]).zip(KIND_COLORS.iter());
+        let kinds = forces.breakdown.iter().map(|(kind, w)| (w.force, kind_color(kind)));
+        let all = kinds.chain([(forces.propulsion.force, PROPULSION_COLOR), (forces.force, TOTAL_COLOR)]);
         let mut first = true;
-        for (force, &[r, gr, b]) in all {
+        for (force, [r, gr, b]) in all {
             let length = force.norm() * scale;
             if !(length.is_finite() && length > 1e-4) {
                 continue;
@@ -752,7 +755,7 @@ fn wrench_json(w: &hull_core::Wrench<f32>) -> Value {
 }
 
 fn breakdown_json(b: &ForceBreakdown<f32>) -> Value {
-    Value::Object(b.kinds().iter().map(|(kind, w)| ((*kind).to_string(), wrench_json(w))).collect())
+    Value::Object(b.iter().map(|(kind, w)| (kind.name().to_string(), wrench_json(&w))).collect())
 }
 
 /// The deepest point of the body below the water, m (zero when dry): the deepest corner of
@@ -972,11 +975,8 @@ mod schema {
     /// `hull.BodyStats`: one body's state and forces at a recorded step.
     pub(super) fn body_stats() -> (&'static str, Value) {
         let wrench = object(None, &[("force", vector3()), ("torque", vector3())]);
-        let kinds = object(
-            None,
-            &["hydrostatic", "damping", "viscous", "pressure_drag", "suction", "slamming", "air"]
-                .map(|k| (k, wrench.clone())),
-        );
+        let kinds: Vec<_> = hull_core::ForceKind::ALL.iter().map(|k| (k.name(), wrench.clone())).collect();
+        let kinds = object(None, &kinds);
         let described = |kind: &str, text: &str| json!({ "type": kind, "description": text });
         let mut s = object(
             Some("hull.BodyStats"),

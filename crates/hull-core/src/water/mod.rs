@@ -42,10 +42,9 @@ pub trait WaterSurface<T: Real> {
 
     /// The elevation under each of `points` (their `y` is ignored): `out[i] = η(xᵢ, zᵢ, t)`.
     ///
-    /// The steps with pieces call this once per step with every hull vertex, so an
-    /// implementation can vectorise it (the steps without pieces call
-    /// [`WaterSurface::elevation_lanes`] for eight at a time, and this for the last few).
-    /// The default loops over [`WaterSurface::elevation`]. Errors with
+    /// The step calls [`WaterSurface::elevation_lanes`] for the hull's vertices eight at a
+    /// time, and this for the last few; the default loops over [`WaterSurface::elevation`],
+    /// and a batch that vectorises is worth an override. Errors with
     /// [`WaterError::BufferTooSmall`] when `out` is shorter than `points`.
     fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
         if out.len() < points.len() {
@@ -59,7 +58,7 @@ pub trait WaterSurface<T: Real> {
 
     /// The elevations under eight points given by coordinate: `out[l] = η(x[l], z[l], t)`, m.
     ///
-    /// The steps without pieces query the hull's vertices eight at a time with this, as they
+    /// The step queries the hull's vertices eight at a time with this, as it
     /// rotate them, so that a surface whose query runs as vector code (the
     /// [`HeightField`]'s) takes them straight from the lanes. The default hands the points to
     /// [`WaterSurface::elevations`]; an override must give the same heights as that.
@@ -114,7 +113,7 @@ pub trait WaterSurface<T: Real> {
     /// Bounds `(lowest, highest)` on every elevation the surface gives, anywhere and at any
     /// time, rounding included, m; `None` when it cannot say (the default).
     ///
-    /// The steps without pieces skip the blocks of hull triangles that lie wholly above the
+    /// The step skips the blocks of hull triangles that lie wholly above the
     /// highest (they add nothing to the pressure), so the bounds must hold: an elevation
     /// above `highest` would be missed. Loose bounds only cost speed.
     fn elevation_bounds(&self) -> Option<(T, T)> {

@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._hull import (
+    FORCE_KINDS,
     AiryWaves,
     ArgumentError,
     Body,
@@ -41,6 +42,7 @@ from ._hull import (
 )
 
 __all__ = [
+    "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
     "Body",
@@ -312,10 +314,13 @@ def gz_curve(
     mass = _positive(mass, "mass")
     com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     a = _vector(axis, "axis")
-    norm = float(np.linalg.norm(a))
-    if norm == 0.0:
+    # Scaled by its largest component first: the norm of a finite axis then neither
+    # overflows (1e154 squared) nor underflows.
+    largest = float(np.max(np.abs(a)))
+    if largest == 0.0:
         raise ArgumentError("axis: expected a non-zero vector")
-    a = a / norm
+    a = a / largest
+    a = a / float(np.linalg.norm(a))
     angles = _reals(heel_degrees, "heel_degrees").reshape(-1)
     if not np.all(np.isfinite(angles)):
         raise ArgumentError("heel_degrees: NaN or infinite angle")

@@ -7,6 +7,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
     "Body",
@@ -249,20 +250,27 @@ class HeightField:
 _Water = Union[FlatWater, AiryWaves, GerstnerWaves, Sea, HeightField]
 _Term = Union[None, bool, dict[str, float]]
 
+FORCE_KINDS: tuple[str, ...]
+"""The kinds of force, in the order of ``Forces.breakdown``: ``"hydrostatic"`` and the
+hydrodynamic terms ``Params`` takes."""
+
 @final
 class Params:
-    """Which hydrodynamic forces act: each keyword takes None/False (off), True (the documented
-    defaults) or a dict of coefficients. Not given: on with defaults, except damping (off)."""
+    """Which hydrodynamic forces act. One keyword per hydrodynamic kind of
+    ``FORCE_KINDS`` (every kind but ``"hydrostatic"``), each taking None/False (off), True
+    (the documented defaults) or a dict of coefficients by name. Not given: on with
+    defaults, except damping (off). An unknown keyword or coefficient is an
+    ``ArgumentError`` that lists the valid ones."""
 
     def __new__(
         cls,
         *,
-        damping: _Term = None,
-        viscous: _Term = None,
-        pressure_drag: _Term = None,
-        suction: _Term = None,
-        slamming: _Term = None,
-        air: _Term = None,
+        damping: _Term = ...,
+        viscous: _Term = ...,
+        pressure_drag: _Term = ...,
+        suction: _Term = ...,
+        slamming: _Term = ...,
+        air: _Term = ...,
     ) -> "Params": ...
     @staticmethod
     def hydrostatics_only() -> "Params":
@@ -270,6 +278,9 @@ class Params:
     @property
     def enabled(self) -> list[str]:
         """The names of the terms that are on."""
+    @property
+    def coefficients(self) -> dict[str, dict[str, float]]:
+        """The coefficients of each term that is on, by name."""
 
 @final
 class Wrench:
@@ -292,7 +303,7 @@ class Forces:
         """Total torque about the centre of mass, N m, ``(3,)``."""
     @property
     def breakdown(self) -> dict[str, Wrench]:
-        """Per kind: hydrostatic, damping, viscous, pressure_drag, suction, slamming, air."""
+        """Per kind, keyed by the names of ``FORCE_KINDS``, in that order."""
     @property
     def wetted_area(self) -> float:
         """m^2."""
@@ -301,22 +312,24 @@ class Forces:
         """Total length of the waterline curves, m."""
     @property
     def displaced_volume(self) -> float:
-        """m^3 (flat water)."""
+        """m^3 (flat water): from the pieces, or without them ``F_y / (rho g)`` of the
+        hydrostatic force, the same sum."""
     @property
     def center_of_buoyancy(self) -> _Array:
-        """World, m (flat water)."""
+        """World, m (flat water). Needs the pieces: ``StepError`` for a body that keeps
+        none (``Body.keep_pieces``)."""
     @property
     def center_of_mass(self) -> _Array:
         """World, m."""
     @property
     def submerged_triangles(self) -> _Array:
-        """``(k, 3, 3)``, world, m."""
+        """``(k, 3, 3)``, world, m. ``StepError`` for a body that keeps no pieces."""
     @property
     def submerged_depths(self) -> _Array:
-        """``(k, 3)`` corner depths, m."""
+        """``(k, 3)`` corner depths, m. ``StepError`` for a body that keeps no pieces."""
     @property
     def waterline(self) -> _Array:
-        """``(s, 2, 3)`` segments, world, m."""
+        """``(s, 2, 3)`` segments, world, m. ``StepError`` for a body that keeps no pieces."""
 
 @final
 class Solver:
@@ -381,8 +394,8 @@ class Body:
     linear_velocity: _Array
     angular_velocity: _Array
     keep_pieces: bool
-    """Whether the steps build the submerged triangles and waterline (default ``True``);
-    ``False`` gives the same forces, faster, without them."""
+    """Whether the steps keep the submerged triangles and waterline (default ``True`` in
+    Python); ``False`` gives the same forces, bit for bit, faster, without them."""
     @property
     def mass(self) -> float: ...
     @property

@@ -175,6 +175,22 @@ impl Recording {
         Self {}
     }
 
+    /// When recording, switches every body's `keep_pieces` on, so that the recording shows
+    /// their wetted surfaces (the forces are the same either way).
+    pub fn keep_pieces(&self, floating: &mut FloatingBodySet) {
+        #[cfg(feature = "mcap")]
+        if self.recorder.is_some() {
+            let handles: Vec<_> = floating.iter().map(|(h, _)| h).collect();
+            for h in handles {
+                if let Some(body) = floating.get_mut(h) {
+                    body.keep_pieces = true;
+                }
+            }
+        }
+        #[cfg(not(feature = "mcap"))]
+        let _ = floating;
+    }
+
     /// Records the state after a step at simulation time `time` (s), when recording.
     pub fn record<W: hull_core::water::WaterSurface<f32> + ?Sized>(
         &mut self,
