@@ -268,8 +268,7 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>, S: PieceSink<T>>(
                     flush(&mut cut_lanes, &cut_entries, &cut_triangles, visitor);
                 }
                 if S::TAKES_PIECES {
-                    let points = piece.points.map(|p| frame.rotation * p);
-                    sink.submerged(SubmergedTriangle { points, ..*piece });
+                    sink.cut(*piece, frame);
                 }
             };
             match cut_triangle(corners, [h[0][l], h[1][l], h[2][l]], t as u32) {

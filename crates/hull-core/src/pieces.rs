@@ -13,8 +13,9 @@
 //!   block's lanes in the body frame ([`WholeTriangles`]). [`PieceBuffers`] keeps them so,
 //!   one copy of the lanes, and turns them to the world when they are read; the default
 //!   [`PieceSink::whole`] turns each to the world and hands it to [`PieceSink::submerged`];
-//! - the pieces cut from the triangles the surface crosses, one by one, in the world
-//!   orientation ([`PieceSink::submerged`]), with their waterline segments.
+//! - the pieces cut from the triangles the surface crosses, one by one, in the body frame
+//!   ([`PieceSink::cut`]; the default turns each to the world and hands it to
+//!   [`PieceSink::submerged`]), and their waterline segments in the world orientation.
 //!
 //! Every piece carries its hull triangle's index ([`SubmergedTriangle::source`],
 //! [`WaterlineSegment::source`]); read back, corners are relative to the centre of mass in
@@ -52,6 +53,13 @@ impl<T: Real> PieceFrame<T> {
     #[inline(always)]
     pub fn to_world(&self, x: &Vector3<T>) -> Vector3<T> {
         self.rotation * (x + self.offset)
+    }
+
+    /// A piece in the body frame relative to the centre of mass, turned to the world
+    /// orientation (`R p`).
+    #[inline(always)]
+    fn turn(&self, piece: &SubmergedTriangle<T>) -> SubmergedTriangle<T> {
+        SubmergedTriangle { points: piece.points.map(|p| self.rotation * p), ..*piece }
     }
 }
 
@@ -150,9 +158,18 @@ pub trait PieceSink<T: Real> {
         }
     }
 
-    /// One submerged triangle in the world orientation, relative to the centre of mass: a
-    /// piece of a triangle the surface crosses (and, through the default
-    /// [`PieceSink::whole`], a triangle submerged whole).
+    /// A piece cut from a triangle the surface crosses, as the pass has it: in the body
+    /// frame, relative to the centre of mass. The default turns it to the world
+    /// (`R p`, [`PieceFrame::rotation`]) and hands it to [`PieceSink::submerged`].
+    #[inline]
+    fn cut(&mut self, piece: SubmergedTriangle<T>, frame: &PieceFrame<T>) {
+        let points = piece.points.map(|p| frame.rotation * p);
+        self.submerged(SubmergedTriangle { points, ..piece });
+    }
+
+    /// One submerged triangle in the world orientation, relative to the centre of mass (a
+    /// cut piece or a triangle submerged whole, through the defaults of [`PieceSink::cut`]
+    /// and [`PieceSink::whole`]).
     fn submerged(&mut self, piece: SubmergedTriangle<T>);
 
     /// One waterline segment, world orientation, relative to the centre of mass.
@@ -164,6 +181,8 @@ impl<T: Real> PieceSink<T> for () {
     const TAKES_PIECES: bool = false;
     #[inline(always)]
     fn whole(&mut self, _triangles: WholeTriangles<'_, T>) {}
+    #[inline(always)]
+    fn cut(&mut self, _piece: SubmergedTriangle<T>, _frame: &PieceFrame<T>) {}
     #[inline(always)]
     fn submerged(&mut self, _piece: SubmergedTriangle<T>) {}
     #[inline(always)]
@@ -180,6 +199,10 @@ impl<T: Real, S: PieceSink<T>> PieceSink<T> for &mut S {
     #[inline(always)]
     fn whole(&mut self, triangles: WholeTriangles<'_, T>) {
         (**self).whole(triangles);
+    }
+    #[inline(always)]
+    fn cut(&mut self, piece: SubmergedTriangle<T>, frame: &PieceFrame<T>) {
+        (**self).cut(piece, frame);
     }
     #[inline(always)]
     fn submerged(&mut self, piece: SubmergedTriangle<T>) {
@@ -435,11 +458,21 @@ impl<T: Real> PieceSink<T> for PieceBuffers<'_, T> {
     }
 
     #[inline(always)]
-    fn submerged(&mut self, piece: SubmergedTriangle<T>) {
+    fn cut(&mut self, piece: SubmergedTriangle<T>, _frame: &PieceFrame<T>) {
+        // Kept in the body frame (the frame is this step's, kept by `begin`), turned to the
+        // world when read.
         if let Some(slot) = self.cut.get_mut(self.counts.cut) {
             *slot = piece;
             self.counts.cut += 1;
         }
+    }
+
+    /// A world-oriented piece (the pass hands this sink none: its pieces come through
+    /// [`PieceSink::whole`] and [`PieceSink::cut`]), kept turned back to the body frame.
+    fn submerged(&mut self, piece: SubmergedTriangle<T>) {
+        let back = self.frame.rotation.transpose();
+        let frame = self.frame;
+        self.cut(SubmergedTriangle { points: piece.points.map(|p| back * p), ..piece }, &frame);
     }
 
     #[inline(always)]
@@ -492,12 +525,6 @@ impl<'a, T: Real> Submerged<'a, T> {
     /// The triangles, world orientation, relative to the centre of mass.
     pub fn iter(&self) -> SubmergedIter<'a, T> {
         (*self).into_iter()
-    }
-
-    /// The pieces cut from the triangles the surface crosses (already in the world
-    /// orientation, relative to the centre of mass).
-    pub fn cut(&self) -> &'a [SubmergedTriangle<T>] {
-        self.cut
     }
 }
 
@@ -572,7 +599,7 @@ impl<T: Real> Iterator for SubmergedIter<'_, T> {
             self.lanes = kept.pieces(&block.corners, &block.triangles, &self.frame);
             (self.mask, self.lane) = (kept.mask, 0);
         }
-        let piece = self.cut.get(self.next_cut).copied();
+        let piece = self.cut.get(self.next_cut).map(|p| self.frame.turn(p));
         self.next_cut += usize::from(piece.is_some());
         piece
     }
@@ -598,7 +625,7 @@ impl<T: Real> Iterator for SubmergedIter<'_, T> {
             }
         }
         for piece in &self.cut[self.next_cut.min(self.cut.len())..] {
-            acc = f(acc, *piece);
+            acc = f(acc, self.frame.turn(piece));
         }
         acc
     }
