@@ -8,7 +8,7 @@ use std::io::Cursor;
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::water::{AiryWaves, WaterSurface, WaveComponent};
-use hull_core::{HydrodynamicParams, shapes};
+use hull_core::{ForceKind, HydrodynamicParams, shapes};
 use hull_rapier::record::{RecordError, RecordOptions, Recorder, WaterPatch, topics, yaw_pitch_roll};
 use hull_rapier::{FloatingBodySet, HullSource};
 use rapier3d::prelude::*;
@@ -41,7 +41,11 @@ fn scene() -> (PhysicsWorld, FloatingBodySet, Vec<RigidBodyHandle>) {
         RigidBodyBuilder::dynamic().translation(Vector::new(8.0, 0.5, 3.0)),
         ColliderBuilder::cuboid(1.0, 0.5, 1.0).density(500.0),
     );
-    floating.insert(&world.bodies, &world.colliders, cube, HullSource::Colliders).unwrap();
+    let c = floating.insert(&world.bodies, &world.colliders, cube, HullSource::Colliders).unwrap();
+    // The recording draws the wetted surfaces of the bodies that keep their pieces.
+    for h in [h, c] {
+        floating.get_mut(h).unwrap().keep_pieces = true;
+    }
     (world, floating, vec![boat, cube])
 }
 
@@ -171,10 +175,22 @@ fn a_recording_reads_back_as_simulated() {
     assert!(last_stats["wetted_area"].as_f64().unwrap() > 1.0);
     assert!(last_stats["waterline_length"].as_f64().unwrap() > 8.0);
     assert!(last_stats["kinds"]["hydrostatic"]["force"]["y"].as_f64().unwrap() > 0.0);
+    // Every force kind is in the statistics, and in their schema, in ForceKind's order.
+    let kinds: Vec<&str> = last_stats["kinds"].as_object().unwrap().keys().map(String::as_str).collect();
+    let mut expected: Vec<&str> = ForceKind::ALL.iter().map(|k| k.name()).collect();
+    expected.sort_unstable();
+    let mut sorted = kinds.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, expected);
+    // One arrow per kind that acts (every kind here but slamming may be zero), and the total.
+    let arrows = &all.iter().rev().find(|(t, ..)| t == topics::FORCES).unwrap().3;
+    let count = arrows["entities"][0]["arrows"].as_array().unwrap().len();
+    assert!(count >= 5, "{count} arrows");
     assert_eq!(last_stats["status"], "ok");
     // Wetted triangles come in threes; waterline points in pairs (LINE_LIST).
     let wetted = &all.iter().rev().find(|(t, ..)| t == topics::WETTED).unwrap().3;
     for entity in wetted["entities"].as_array().unwrap() {
+        assert!(!entity["triangles"][0]["points"].as_array().unwrap().is_empty(), "the boats keep their pieces");
         assert_eq!(entity["triangles"][0]["points"].as_array().unwrap().len() % 3, 0);
         assert_eq!(entity["lines"][0]["type"], 2);
         assert_eq!(entity["lines"][0]["points"].as_array().unwrap().len() % 2, 0);

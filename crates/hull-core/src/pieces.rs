@@ -123,8 +123,8 @@ impl<'a, T: Real> WholeTriangles<'a, T> {
     pub fn iter(&self) -> impl Iterator<Item = SubmergedTriangle<T>> + '_ {
         let mut kept = PieceBlock::empty();
         kept.fill(self);
-        let frame = *self.frame;
-        (0..LANES).filter(move |&l| kept.holds(l)).map(move |l| kept.piece(l, self.corners, self.sources, &frame))
+        let pieces = kept.pieces(self.corners, self.sources, self.frame);
+        (0..LANES).filter(move |&l| kept.holds(l)).map(move |l| pieces[l])
     }
 }
 
@@ -324,30 +324,6 @@ impl<T: Real> PieceBlock<T> {
                 source: sources[l],
             }
         })
-    }
-
-    /// Lane `l`'s triangle, from its block's `corners` and `sources`, turned to the world by
-    /// `frame`.
-    #[inline]
-    fn piece(
-        &self,
-        l: usize,
-        corners: &[[T; LANES]; 9],
-        sources: &[u32; LANES],
-        frame: &PieceFrame<T>,
-    ) -> SubmergedTriangle<T> {
-        let c = corners;
-        let body = |i: usize| Vector3::new(c[3 * i][l], c[3 * i + 1][l], c[3 * i + 2][l]);
-        // The pass's own formula for the plane (`h₀ + k_x x + k_y y + k_z z`, in that order).
-        let height = |i: usize| match self.plane {
-            Some([kx, ky, kz, h0]) => h0 + kx * c[3 * i][l] + ky * c[3 * i + 1][l] + kz * c[3 * i + 2][l],
-            None => self.heights[i][l],
-        };
-        SubmergedTriangle {
-            points: [frame.to_world(&body(0)), frame.to_world(&body(1)), frame.to_world(&body(2))],
-            depths: [-height(0), -height(1), -height(2)],
-            source: sources[l],
-        }
     }
 }
 
