@@ -742,7 +742,10 @@ impl<T: Real> Scratch<T> {
     /// triangles submerged whole are read from its blocks).
     ///
     /// Errors: [`StepError::PiecesOfAnotherHull`] when `hull` is not the one the pieces were
-    /// kept for (no pieces kept reads as none, whatever the hull).
+    /// kept for (no pieces kept reads as none, whatever the hull). The check compares the
+    /// address and length of the hull's blocks: it catches another live hull, not a hull
+    /// dropped and another built in its place at the same address (read the pieces before
+    /// dropping the hull they came from).
     pub fn submerged<'s>(&'s self, hull: &Hull<'s, T>) -> Result<Submerged<'s, T>, StepError> {
         let (blocks, cut) = (&self.blocks[..self.counts.blocks], &self.cut[..self.counts.cut]);
         if blocks.is_empty() {
