@@ -10,9 +10,11 @@
 //! The pass finds the pieces in two kinds:
 //!
 //! - hull triangles submerged whole, up to eight at a time, as the pass holds them: a
-//!   block's lanes in the body frame ([`WholeTriangles`]). [`PieceBuffers`] keeps them so,
-//!   one copy of the lanes, and turns them to the world when they are read; the default
-//!   [`PieceSink::whole`] turns each to the world and hands it to [`PieceSink::submerged`];
+//!   block's lanes in the body frame ([`WholeTriangles`]). [`PieceBuffers`] keeps only the
+//!   block's index, its lane mask and the corner heights ([`PieceBlock`]), and reads the
+//!   corners back from the hull's block, turned to the world, when they are read; the
+//!   default [`PieceSink::whole`] turns each to the world and hands it to
+//!   [`PieceSink::submerged`];
 //! - the pieces cut from the triangles the surface crosses, one by one, in the body frame
 //!   ([`PieceSink::cut`]; the default turns each to the world and hands it to
 //!   [`PieceSink::submerged`]), and their waterline segments in the world orientation.
