@@ -254,3 +254,48 @@ fn a_hull_100_km_from_the_origin_keeps_its_precision_in_f32() {
         assert!((near.wetted_area - far.wetted_area).abs() <= 1e-4 * near.wetted_area);
     }
 }
+
+/// Air drag takes power out of the motion relative to the air, rotation included: each dry
+/// face meets the apparent wind `v_G + ω × r − wind` there, so `F·(v_G − wind) + τ·ω ≤ 0`
+/// for random spins up to 10 rad/s, speeds and winds up to 10 m/s, and poses from half
+/// submerged to far above the water. (With the body's centre-of-mass velocity alone a spin
+/// drew power from nowhere: issue 16 measured +0.2 MW for a 10 m hull at 5 rad/s.)
+#[test]
+fn air_drag_takes_power_out_of_fast_spins() {
+    let hull = shapes::wigley(10.0, 1.5, 0.8, 0.8, 24, 8).unwrap();
+    let mut rng = hull_validation::Rng(61);
+    let mut spun = 0;
+    for _ in 0..200 {
+        let pose = BodyPose::new(
+            Isometry3::from_parts(
+                Translation3::new(0.0, rng.range(0.0, 3.0), 0.0),
+                UnitQuaternion::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-1.5, 1.5), rng.range(-3.0, 3.0)),
+            ),
+            Point3::origin(),
+        );
+        let vector =
+            |rng: &mut hull_validation::Rng, r: f64| Vector3::new(rng.range(-r, r), rng.range(-r, r), rng.range(-r, r));
+        let motion = BodyMotion {
+            linear_velocity: vector(&mut rng, 10.0),
+            angular_velocity: vector(&mut rng, 10.0),
+            mass: 3000.0,
+        };
+        let wind = vector(&mut rng, 10.0);
+        let mut params = HydrodynamicParams::none();
+        params.air = Some(hull_core::hydrodynamics::AirResistance { density: 1.225, coefficient: 0.8, wind });
+        let out = step_twice(&hull, &pose, &motion, &FlatWater::new(0.0), &params);
+        let w = out.breakdown[ForceKind::Air];
+        let relative = motion.linear_velocity - wind;
+        let power = w.force.dot(&relative) + w.torque.dot(&motion.angular_velocity);
+        let scale = w.force.norm() * relative.norm() + w.torque.norm() * motion.angular_velocity.norm();
+        assert!(
+            power <= 1e-9 * scale,
+            "air injects {power} W at v = {}, ω = {}, wind = {wind}",
+            motion.linear_velocity,
+            motion.angular_velocity
+        );
+        spun += usize::from(w.torque.dot(&motion.angular_velocity) < 0.0);
+    }
+    // The spins were resisted, not only the translations.
+    assert!(spun > 100, "{spun} of 200 spins resisted");
+}

@@ -103,8 +103,12 @@ fn no_dissipative_term_injects_energy() {
                     (w.force.norm() * v_rel.norm() + w.torque.norm() * motion.angular_velocity.norm()).max(1e-300);
                 assert!(power <= 1e-9 * scale, "{name}: {kind} power {power} > 0 (scale {scale})");
             }
-            // Air acts on the translation relative to the (still) air.
-            assert!(b[ForceKind::Air].force.dot(&motion.linear_velocity) <= 0.0, "{name}: air");
+            // Air acts on the motion relative to the (still) air, the rotation included.
+            let air = b[ForceKind::Air];
+            let power = air.force.dot(&motion.linear_velocity) + air.torque.dot(&motion.angular_velocity);
+            let scale =
+                air.force.norm() * motion.linear_velocity.norm() + air.torque.norm() * motion.angular_velocity.norm();
+            assert!(power <= 1e-9 * scale.max(1e-300), "{name}: air power {power} > 0");
             // Suction is bounded: |F| ≤ (C_SD1 s + C_SD2 s²) A_wet with s the largest point speed.
             let suction = params.suction.unwrap();
             let s_max = (v_rel.norm() + motion.angular_velocity.norm() * radius) / suction.reference_speed;
@@ -436,8 +440,12 @@ fn per_vertex_water_velocity_is_exact_for_a_rigid_rotation_field() {
                             .params(HydrodynamicParams::default()),
                     )
                     .unwrap();
-                for ((kind, a), (_, b)) in
-                    in_turning_water.breakdown.iter().zip(turning_in_still_water.breakdown.iter())
+                // Every water kind; not the air, which does not turn with the water.
+                for ((kind, a), (_, b)) in in_turning_water
+                    .breakdown
+                    .iter()
+                    .zip(turning_in_still_water.breakdown.iter())
+                    .filter(|((kind, _), _)| *kind != ForceKind::Air)
                 {
                     let scale = 1.0 + b.force.norm() + b.torque.norm();
                     let diff = (a.force - b.force).norm() + (a.torque - b.torque).norm();
@@ -539,11 +547,9 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
             let normal = piece.doubled_area_vector().normalize();
             let v = velocity(&centroid);
             let tangential = v - normal * v.dot(&normal);
-            if tangential.norm() > 0.0 {
-                let f = -tangential.normalize() * (0.5 * fluid.density * cf * area * v.norm_squared());
-                f_visc += f;
-                t_visc += centroid.cross(&f);
-            }
+            let f = -tangential * (0.5 * fluid.density * cf * area * v.norm());
+            f_visc += f;
+            t_visc += centroid.cross(&f);
             let cos = v.normalize().dot(&normal);
             let (p, sign, f_sum, t_sum) = if cos > 0.0 {
                 (params.pressure_drag.unwrap(), -1.0, &mut f_drag, &mut t_drag)
@@ -555,19 +561,23 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
             *f_sum += f;
             *t_sum += centroid.cross(&f);
         }
+        // Air: the drag equation on each dry part, with the apparent wind at its centroid
+        // (the body's motion there, rotation included, less the wind).
         let air = params.air.unwrap();
-        let w = motion.linear_velocity - wind;
-        let w_hat = w.normalize();
         let (mut f_air, mut t_air) = (Vector3::zeros(), Vector3::zeros());
         for (t, tri) in view.triangles().iter().enumerate() {
             let [a, b, c] = tri.map(|i| pose.position.rotation * (view.vertices()[i as usize] - pose.center_of_mass));
             let doubled = (b - a).cross(&(c - a));
             let full = doubled.norm() / 2.0;
             let dry = full - wet_area[t];
-            let facing = doubled.normalize().dot(&w_hat);
-            if dry > full * 1e-9 && facing > 0.0 {
-                let dry_centroid = ((a + b + c) / 3.0 * full - wet_moment[t]) / dry;
-                let f = -w_hat * (0.5 * air.density * air.coefficient * w.norm_squared() * facing * dry);
+            if dry <= full * 1e-9 {
+                continue;
+            }
+            let dry_centroid = ((a + b + c) / 3.0 * full - wet_moment[t]) / dry;
+            let w = velocity(&dry_centroid) - wind;
+            let facing = doubled.normalize().dot(&w.normalize());
+            if facing > 0.0 {
+                let f = -w.normalize() * (0.5 * air.density * air.coefficient * w.norm_squared() * facing * dry);
                 f_air += f;
                 t_air += dry_centroid.cross(&f);
             }
@@ -585,4 +595,32 @@ fn per_triangle_terms_equal_their_formulas_summed_piece_by_piece() {
             assert!((got.torque - torque).norm() <= 1e-9 * scale * 10.0, "{name} {kind}: {} vs {torque}", got.torque);
         }
     }
+}
+
+/// Skin friction is continuous as a face's tangential speed goes to zero: a box sinking
+/// straight down, with a sideways drift ε, feels a sideways friction proportional to ε
+/// (`|v| v_t`; with `|v|² t̂` its bottom would feel `½ρ C_F A |v|²` sideways however small
+/// ε, and none at ε = 0).
+#[test]
+fn skin_friction_is_continuous_as_the_tangential_speed_vanishes() {
+    let hull = shapes::cuboid(Vector3::new(1.0, 0.5, 1.0), 2).unwrap();
+    let view = hull.as_hull();
+    let params =
+        HydrodynamicParams { viscous: HydrodynamicParams::<f64>::default().viscous, ..HydrodynamicParams::none() };
+    let pose = BodyPose::new(Isometry3::translation(0.0, 0.1, 0.0), Point3::origin());
+    let sideways = |eps: f64| {
+        let motion = BodyMotion {
+            linear_velocity: Vector3::new(eps, -2.0, 0.0),
+            angular_velocity: Vector3::zeros(),
+            mass: 1000.0,
+        };
+        let (mut scratch, water) = (Scratch::new(&view), FlatWater::new(0.0));
+        let input = StepInput::new(pose, &water).dt(DT).motion(motion).params(params);
+        scratch.compute(&view, &input).unwrap().breakdown[ForceKind::Viscous].force.x
+    };
+    let (big, small, none) = (sideways(1e-3), sideways(1e-6), sideways(0.0));
+    assert_eq!(none, 0.0);
+    assert!(big < 0.0, "friction opposes the drift: {big}");
+    let ratio = small / big;
+    assert!((ratio - 1e-3).abs() < 1e-5, "F(1e-6) / F(1e-3) = {ratio}: not proportional to the drift");
 }

@@ -19,20 +19,22 @@
 //! | term | formula | source |
 //! | --- | --- | --- |
 //! | [`Damping`] | `F = −r (C_L1 + C_L2 ‖v_rel‖) v_rel`, `τ = −r (C_R1 + C_R2 ‖ω‖) ω`, `r` = wetted / hull area | the seed paper's stabiliser, Kerner |
-//! | [`ViscousResistance`] | `Fᵢ = −½ ρ C_F Aᵢ ‖vᵢ‖² t̂ᵢ`, `t̂ᵢ` the direction of `vᵢ − (vᵢ·n)n`; `C_F = 0.075/(log₁₀ Rn − 2)²`, `Rn = ‖v_rel‖ L / ν`, `L` the wetted surface's extent along `v_rel` | ITTC 1957, Kerner |
+//! | [`ViscousResistance`] | `Fᵢ = −½ ρ C_F Aᵢ ‖vᵢ‖ v_t,ᵢ`, `v_t,ᵢ = vᵢ − (vᵢ·n)n` the tangential velocity (continuous as it goes to zero; `‖vᵢ‖² t̂ᵢ` along a flow tangent to the face); `C_F = 0.075/(log₁₀ Rn − 2)²`, `Rn = ‖v_rel‖ L / ν`, `L` the wetted surface's extent along `v_rel` | ITTC 1957, Kerner |
 //! | [`PressureDrag`] | faces moving into the water (`cos θᵢ = v̂ᵢ·n > 0`): `Fᵢ = −(C_PD1 s + C_PD2 s²) Aᵢ (cos θᵢ)^f_P n`, `s = ‖vᵢ‖/v_r` | Kerner |
 //! | [`Suction`] | faces moving away (`cos θᵢ < 0`): `Fᵢ = +(C_SD1 s + C_SD2 s²) Aᵢ ‖cos θᵢ‖^f_S n` | Kerner |
 //! | [`Slamming`] | per hull triangle entering the water: `F = −clamp(Γ/Γ_max, 0, 1)^p cos θ · F_stop · v̂` | Kerner, units fixed |
-//! | [`AirResistance`] | dry faces facing the wind: `Fᵢ = −½ ρ_air C_air ‖w‖² ŵ · max(0, n·ŵ) A_dry,i`, `w = v_G − wind` | drag equation |
+//! | [`AirResistance`] | dry faces facing the apparent wind: `Fᵢ = −½ ρ_air C_air ‖wᵢ‖² ŵᵢ · max(0, n·ŵᵢ) A_dry,i = −½ ρ_air C_air max(0, n·wᵢ) A_dry,i wᵢ`, `wᵢ = v_G + ω × rᵢ − wind` at the dry part's centroid `rᵢ` | drag equation |
 //!
 //! ## Energy
 //!
 //! Every term is dissipative against the relative velocity: `Fᵢ·vᵢ ≤ 0` for each triangle.
-//! Viscous: `Fᵢ·vᵢ = −½ρ C_F Aᵢ |vᵢ|² |v_t|`. Pressure drag: `−(…) Aᵢ cos^{f_P} θ |vᵢ| cos θ`.
+//! Viscous: `Fᵢ·vᵢ = −½ρ C_F Aᵢ |vᵢ| |v_t|²`. Pressure drag: `−(…) Aᵢ cos^{f_P} θ |vᵢ| cos θ`.
 //! Suction acts *along* the outward normal of a face that moves away from the water, which is
 //! again against that face's normal velocity: `Fᵢ·vᵢ = (…) Aᵢ |cos θ|^{f_S} |vᵢ| cos θ < 0`;
-//! its magnitude is bounded by `(C_SD1 s + C_SD2 s²) Aᵢ`. Slamming and air act against the
-//! velocity they are computed from. In a uniform current the body-level power of each term,
+//! its magnitude is bounded by `(C_SD1 s + C_SD2 s²) Aᵢ`. Slamming acts against the
+//! velocity it is computed from, and air against each face's apparent wind
+//! (`Fᵢ·wᵢ = −½ ρ_air C_air max(0, n·wᵢ) A |wᵢ|² ≤ 0`), so the air's power relative to the
+//! air, `F·(v_G − wind) + τ·ω`, is never positive, spins included. In a uniform current the body-level power of each term,
 //! `F·v_rel + τ·ω`, is the sum of these and so is never positive.
 //!
 //! ## Slamming, with the units made right
@@ -469,12 +471,12 @@ pub(crate) enum WaterVelocity<'a, T: nalgebra::Scalar> {
     PerVertex(&'a [Vector3<T>]),
 }
 
-/// The wind as seen by the body, constant over the step: unit direction of `w = v_G − wind`
-/// and the dynamic pressure factor `½ ρ_air C_air ‖w‖²` (Pa).
+/// The air as each dry face meets it: at a point `r` (relative to G) the apparent wind is
+/// `w(r) = v_G + ω × r − wind`. `translation = v_G − wind`, `rotation = ω`.
 #[derive(Clone, Copy, Debug)]
 struct ApparentWind<T: nalgebra::Scalar> {
-    direction: Vector3<T>,
-    pressure: T,
+    translation: Vector3<T>,
+    rotation: Vector3<T>,
 }
 
 /// The sums over the pieces of the cut hull triangle being batched, finished by
@@ -518,12 +520,13 @@ pub(crate) struct HydrodynamicPass<'a, T: Real> {
     pressure_drag: Wrench<T>,
     suction: Wrench<T>,
     slamming: Wrench<T>,
-    /// Air resistance, factored per body: with `q = p ŵ` constant, `F = −q Σ wᵢ` and
-    /// `τ = −(Σ wᵢ rᵢ) × q`, where `wᵢ = (n·ŵ) A_dry` and `rᵢ` the dry part's centroid. The
-    /// pass sums the scalar `Σ wᵢ` and the vector `Σ wᵢ rᵢ` only: no cross product or
-    /// square root per dry triangle.
-    air_weight: T,
-    air_arm: Vector3<T>,
+    /// Air resistance with `ρ_air C_air / 4` factored out: `S_F = Σ 2 A_dry max(0, n·wᵢ) wᵢ`
+    /// and `S_τ = Σ rᵢ × (2 A_dry max(0, n·wᵢ) wᵢ)`, `wᵢ` the apparent wind at the dry part's
+    /// centroid `rᵢ` (for a whole dry face `2 A n = c`: no square root).
+    air_force: Vector3<T>,
+    air_torque: Vector3<T>,
+    /// The dry lanes' part of `air_force` and `air_torque`, by lane (reduced in `finish`).
+    air_lanes: [[T; LANES]; 6],
     /// The viscous, pressure-drag and suction sums, by lane (force x, y, z, torque x, y, z
     /// for each), summed as vector code in [`HydrodynamicPass::submerged_batch`] and reduced
     /// in [`HydrodynamicPass::finish`].
@@ -561,8 +564,11 @@ fn interpolate<T: Real>(
     }
 }
 
-/// The air's `Σ w` and `Σ w s / 3` over the lanes with `dry[l] = 1`, `w = max(c·ŵ, 0) / 2`
-/// and `s` the sum of the corners (relative to the blocks' origin).
+/// Adds the air's terms of the lanes with `dry[l] = 1` (zero elsewhere) to `sums`, by lane:
+/// `max(0, c·wᵢ) wᵢ` (force, x, y, z) and `rᵢ × (max(0, c·wᵢ) wᵢ)` (torque), with `rᵢ` the
+/// centroid relative to G (`offset` from G to the blocks' origin, which the corners are
+/// relative to) and `wᵢ = v_G + ω × rᵢ − wind` the apparent wind there. The lanes are
+/// reduced once, in [`HydrodynamicPass::finish`].
 ///
 /// Not inlined: inside the block pass the compiler keeps the loop scalar.
 #[inline(never)]
@@ -570,23 +576,32 @@ fn dry_air_lanes<T: Real>(
     area_vectors: &[[T; LANES]; 4],
     corners: &[[T; LANES]; 9],
     dry: &[T; LANES],
-    w: &Vector3<T>,
-) -> (T, [T; 3]) {
+    offset: &Vector3<T>,
+    wind: &ApparentWind<T>,
+    sums: &mut [[T; LANES]; 6],
+) {
     let zero = T::zero();
-    let (half, third) = (T::lit(0.5), T::lit(1.0 / 3.0));
+    let third = T::lit(1.0 / 3.0);
     let [cx, cy, cz, _] = area_vectors;
     let [ax, ay, az, bx, by, bz, qx, qy, qz] = corners;
-    let (mut weight, mut arm_x, mut arm_y, mut arm_z) = ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
+    let (v, w) = (wind.translation, wind.rotation);
     for l in 0..LANES {
-        let facing = (cx[l] * w.x + cy[l] * w.y + cz[l] * w.z) * half * dry[l];
-        let wl = if facing > zero { facing } else { zero };
-        let at = wl * third;
-        weight[l] = wl;
-        arm_x[l] = (ax[l] + bx[l] + qx[l]) * at;
-        arm_y[l] = (ay[l] + by[l] + qy[l]) * at;
-        arm_z[l] = (az[l] + bz[l] + qz[l]) * at;
+        let rx = (ax[l] + bx[l] + qx[l]) * third + offset.x;
+        let ry = (ay[l] + by[l] + qy[l]) * third + offset.y;
+        let rz = (az[l] + bz[l] + qz[l]) * third + offset.z;
+        let ux = v.x + (w.y * rz - w.z * ry);
+        let uy = v.y + (w.z * rx - w.x * rz);
+        let uz = v.z + (w.x * ry - w.y * rx);
+        let facing = (cx[l] * ux + cy[l] * uy + cz[l] * uz) * dry[l];
+        let k = if facing > zero { facing } else { zero };
+        let (fx, fy, fz) = (ux * k, uy * k, uz * k);
+        sums[0][l] += fx;
+        sums[1][l] += fy;
+        sums[2][l] += fz;
+        sums[3][l] += ry * fz - rz * fy;
+        sums[4][l] += rz * fx - rx * fz;
+        sums[5][l] += rx * fy - ry * fx;
     }
-    (sum_lanes(&weight), [sum_lanes(&arm_x), sum_lanes(&arm_y), sum_lanes(&arm_z)])
 }
 
 /// Adds force `f` acting at `at` to lane `l` of `sums`.
@@ -666,13 +681,9 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         let speed = relative_velocity.norm();
         let flow_direction = if speed > zero { relative_velocity / speed } else { Vector3::zeros() };
         let inverse_speed = |p: &Option<FacePressure<T>>| p.as_ref().map_or(zero, |p| T::one() / p.reference_speed);
-        let wind = params.air.as_ref().and_then(|air| {
-            let w = motion.linear_velocity - air.wind;
-            let w_speed = w.norm();
-            (w_speed > zero).then(|| ApparentWind {
-                direction: w / w_speed,
-                pressure: T::lit(0.5) * air.density * air.coefficient * w_speed * w_speed,
-            })
+        let wind = params.air.as_ref().map(|air| ApparentWind {
+            translation: motion.linear_velocity - air.wind,
+            rotation: motion.angular_velocity,
         });
         Self {
             dt,
@@ -689,8 +700,9 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             pressure_drag: Wrench::zero(),
             suction: Wrench::zero(),
             slamming: Wrench::zero(),
-            air_weight: zero,
-            air_arm: Vector3::zeros(),
+            air_force: Vector3::zeros(),
+            air_torque: Vector3::zeros(),
+            air_lanes: [[zero; LANES]; 6],
             lanes: [[[zero; LANES]; 6]; 3],
             triangle: CutTriangleSums::zero(),
         }
@@ -857,8 +869,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
                 let tx = v[0][l] - n[0][l] * v_normal[l];
                 let ty = v[1][l] - n[1][l] * v_normal[l];
                 let tz = v[2][l] - n[2][l] * v_normal[l];
-                let t_norm = (tx * tx + ty * ty + tz * tz).sqrt();
-                let k = if (t_norm > zero) & (area[l] > zero) { area[l] * speed_sq[l] / t_norm } else { zero };
+                // |v| v_t: continuous as the tangential speed goes to zero (|v|² t̂ is not).
+                let k = area[l] * speed[l];
                 let (fx, fy, fz) = (tx * k, ty * k, tz * k);
                 add_wrench_lane(sums, l, [g[0][l], g[1][l], g[2][l]], [fx, fy, fz]);
             }
@@ -1009,12 +1021,16 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         if let Some(wind) = &self.wind {
             let dry_area = full_area - sums.area;
             if dry_area > full_area * T::lit(1e-9) && doubled_area_norm > zero {
-                let facing = doubled_area.dot(&wind.direction) / doubled_area_norm;
+                // The dry part's centroid, from the whole triangle's and the wet part's.
+                let centroid = (a + b + c) / T::lit(3.0);
+                let at = (centroid * full_area - sums.moment) / dry_area;
+                let w = wind.translation + wind.rotation.cross(&at);
+                // 2 A_dry (n·w) = (c·w) A_dry / A.
+                let facing = doubled_area.dot(&w) * (dry_area / full_area);
                 if facing > zero {
-                    // w = facing · A_dry, and w · r_dry = facing (A centroid − moment_wet).
-                    let centroid = (a + b + c) / T::lit(3.0);
-                    self.air_weight += facing * dry_area;
-                    self.air_arm += (centroid * full_area - sums.moment) * facing;
+                    let f = w * facing;
+                    self.air_force += f;
+                    self.air_torque += at.cross(&f);
                 }
             }
         }
@@ -1034,10 +1050,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
         }
         let Some(wind) = &self.wind else { return };
-        let (weight, arm) = dry_air_lanes(&block.area_vectors, &block.corners, dry, &wind.direction);
-        // Σ w (s/3 + offset) with s the corners' sum relative to the origin.
-        self.air_weight += weight;
-        self.air_arm += Vector3::from(arm) + offset * weight;
+        dry_air_lanes(&block.area_vectors, &block.corners, dry, offset, wind, &mut self.air_lanes);
     }
 
     /// The per-triangle terms' wrenches by kind, with the per-body friction coefficient
@@ -1061,10 +1074,12 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             let scale = -(T::lit(0.5) * density * cf);
             viscous = Wrench { force: self.viscous_sum.force * scale, torque: self.viscous_sum.torque * scale };
         }
-        let air = match &self.wind {
-            Some(wind) => {
-                let q = wind.direction * wind.pressure;
-                Wrench { force: q * (-self.air_weight), torque: q.cross(&self.air_arm) }
+        let air = match &self.params.air {
+            Some(air) => {
+                let scale = -(T::lit(0.25) * air.density * air.coefficient);
+                let lanes = reduce_lanes(&self.air_lanes);
+                let (force, torque) = (self.air_force + lanes.force, self.air_torque + lanes.torque);
+                Wrench { force: force * scale, torque: torque * scale }
             }
             None => Wrench::zero(),
         };
