@@ -145,6 +145,9 @@ impl Water {
             return Err(water_err(WaterError::InvalidParameter { name: "density", reason: "must be positive" }));
         }
         let gravity = scalar(gravity, "gravity")?;
+        if gravity <= 0.0 {
+            return Err(water_err(WaterError::InvalidParameter { name: "gravity", reason: "must be positive" }));
+        }
         let current = match current {
             Some(c) => vec3(c, "current")?,
             None => Vector3::zeros(),
@@ -233,6 +236,13 @@ macro_rules! water_methods {
                 self.0.spec.density
             }
 
+            /// Gravitational acceleration, m/s², as the water was built with (its waves'
+            /// dispersion; the analysis helpers weigh bodies with it).
+            #[getter]
+            fn gravity(&self) -> f64 {
+                self.0.spec.gravity
+            }
+
             /// Uniform current, world frame, m/s.
             #[getter]
             fn current<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
@@ -249,9 +259,9 @@ pub struct FlatWater(pub Water);
 #[pymethods]
 impl FlatWater {
     #[new]
-    #[pyo3(signature = (level = 0.0, density = 1025.0, *, current = None))]
-    fn py_new(level: f64, density: f64, current: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        Ok(Self(Water::new(WaterKind::Flat { level: scalar(level, "level")? }, density, current, 9.81)?))
+    #[pyo3(signature = (level = 0.0, density = 1025.0, *, current = None, gravity = 9.81))]
+    fn py_new(level: f64, density: f64, current: Option<&Bound<'_, PyAny>>, gravity: f64) -> PyResult<Self> {
+        Ok(Self(Water::new(WaterKind::Flat { level: scalar(level, "level")? }, density, current, gravity)?))
     }
 
     /// Height of the surface, m.

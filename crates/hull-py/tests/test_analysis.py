@@ -75,3 +75,20 @@ def test_unstable_cube_has_negative_gm() -> None:
     h = hull.Hull.from_trimesh(trimesh.creation.box(extents=(1.0, 1.0, 1.0)))
     curve = hull.gz_curve(h, 0.5 * RHO, None, [2.0])
     assert curve.gz[0] < 0.0
+
+
+def test_analysis_weighs_with_the_waters_gravity() -> None:
+    # The draft and the righting lever do not depend on g (buoyancy and weight both scale
+    # with it), but only if the helpers weigh the body with the water's own g.
+    box = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 2.0)))
+    mass = 1000.0 * 4.0 * 2.0 * 0.3
+    for g in (9.81, 3.71, 24.8):
+        water = hull.FlatWater(0.0, density=1000.0, gravity=g)
+        assert water.gravity == g
+        eq = hull.equilibrium(box, mass, (0.0, -0.1, 0.0), water)
+        assert eq.draft == pytest.approx(0.3, rel=1e-6), g
+        curve = hull.gz_curve(box, mass, (0.0, -0.1, 0.0), [0.0, 20.0], water=water)
+        reference = hull.gz_curve(box, mass, (0.0, -0.1, 0.0), [0.0, 20.0], water=hull.FlatWater(0.0, density=1000.0))
+        np.testing.assert_allclose(curve.gz, reference.gz, rtol=1e-6, atol=1e-9)
+    with pytest.raises(hull.WaterError, match="gravity"):
+        hull.FlatWater(0.0, gravity=0.0)

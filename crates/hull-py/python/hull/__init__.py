@@ -219,8 +219,7 @@ def equilibrium(
     com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     water = FlatWater() if water is None else water
     solver = Solver(hull)
-    gravity = 9.81
-    weight = _weight(mass, gravity)
+    weight = _weight(mass, water.gravity)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
 
     def residual(x: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], Forces, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
@@ -326,7 +325,7 @@ def gz_curve(
         raise ArgumentError("heel_degrees: NaN or infinite angle")
     water = FlatWater() if water is None else water
     solver = Solver(hull)
-    weight = _weight(mass, 9.81)
+    weight = _weight(mass, water.gravity)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
     gz = np.empty_like(angles)
     for i, angle in enumerate(angles):

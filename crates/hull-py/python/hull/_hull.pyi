@@ -100,9 +100,12 @@ class Hull:
 
 @final
 class FlatWater:
-    """Still water at ``level`` (m), of ``density`` (kg/m^3), with an optional uniform ``current`` (m/s)."""
+    """Still water at ``level`` (m), of ``density`` (kg/m^3), with an optional uniform ``current`` (m/s),
+    under ``gravity`` (m/s^2, which the analysis helpers weigh bodies with)."""
 
-    def __new__(cls, level: float = 0.0, density: float = 1025.0, *, current: Optional[_ArrayLike] = None) -> "FlatWater": ...
+    def __new__(
+        cls, level: float = 0.0, density: float = 1025.0, *, current: Optional[_ArrayLike] = None, gravity: float = 9.81
+    ) -> "FlatWater": ...
     @property
     def level(self) -> float:
         """Height of the surface, m."""
@@ -113,6 +116,9 @@ class FlatWater:
     @property
     def density(self) -> float:
         """Water density, kg/m^3."""
+    @property
+    def gravity(self) -> float:
+        """Gravitational acceleration, m/s^2 (the analysis helpers weigh bodies with it)."""
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
@@ -143,6 +149,9 @@ class AiryWaves:
     def density(self) -> float:
         """Water density, kg/m^3."""
     @property
+    def gravity(self) -> float:
+        """Gravitational acceleration, m/s^2 (the analysis helpers weigh bodies with it)."""
+    @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
 
@@ -170,6 +179,9 @@ class GerstnerWaves:
     @property
     def density(self) -> float:
         """Water density, kg/m^3."""
+    @property
+    def gravity(self) -> float:
+        """Gravitational acceleration, m/s^2 (the analysis helpers weigh bodies with it)."""
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
@@ -218,6 +230,9 @@ class Sea:
     def density(self) -> float:
         """Water density, kg/m^3."""
     @property
+    def gravity(self) -> float:
+        """Gravitational acceleration, m/s^2 (the analysis helpers weigh bodies with it)."""
+    @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
 
@@ -243,6 +258,9 @@ class HeightField:
     @property
     def density(self) -> float:
         """Water density, kg/m^3."""
+    @property
+    def gravity(self) -> float:
+        """Gravitational acceleration, m/s^2 (the analysis helpers weigh bodies with it)."""
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
