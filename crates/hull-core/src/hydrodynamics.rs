@@ -834,8 +834,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         // normal speed v·n.
         let mut n = [[zero; LANES]; 3];
         let mut v = [[zero; LANES]; 3];
-        let (mut area, mut speed_sq, mut speed, mut v_normal) =
-            ([zero; LANES], [zero; LANES], [zero; LANES], [zero; LANES]);
+        let (mut area, mut speed, mut v_normal) = ([zero; LANES], [zero; LANES], [zero; LANES]);
         // cos θ = v̂·n (pressure drag where it is positive, suction where negative) and g × n,
         // in the same loop.
         let mut cos = [zero; LANES];
@@ -852,7 +851,6 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             (n[0][l], n[1][l], n[2][l]) = (nx, ny, nz);
             (v[0][l], v[1][l], v[2][l]) = (vx, vy, vz);
             area[l] = norm_l * half;
-            speed_sq[l] = s2;
             speed[l] = s2.sqrt();
             v_normal[l] = vx * nx + vy * ny + vz * nz;
             g_cross_n[0][l] = gy * nz - gz * ny;
