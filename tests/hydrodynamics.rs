@@ -72,7 +72,8 @@ fn no_dissipative_term_injects_energy() {
             let current = Vector3::new(rng.range(-2.0, 2.0), 0.0, rng.range(-2.0, 2.0));
             let motion = BodyMotion {
                 linear_velocity: Vector3::new(rng.range(-8.0, 8.0), rng.range(-3.0, 3.0), rng.range(-8.0, 8.0)),
-                angular_velocity: Vector3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)),
+                // Up to 10 rad/s about each axis: spins where ω × r outruns v_G.
+                angular_velocity: Vector3::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0), rng.range(-10.0, 10.0)),
                 mass: 1000.0,
             };
             // A previous step with a slower, shallower state, so that slamming can act.
@@ -623,4 +624,50 @@ fn skin_friction_is_continuous_as_the_tangential_speed_vanishes() {
     assert!(big < 0.0, "friction opposes the drift: {big}");
     let ratio = small / big;
     assert!((ratio - 1e-3).abs() < 1e-5, "F(1e-6) / F(1e-3) = {ratio}: not proportional to the drift");
+}
+
+/// The slamming impulse, N·s (upward), on a flat-bottomed 2 × 0.5 × 2 m box of 1 000 kg
+/// driven down through the surface at a constant `speed` (m/s) in steps of `dt` for 0.5 s
+/// from 0.1 m above the water, with the default slamming alone.
+fn slam_impulse(speed: f64, dt: f64) -> f64 {
+    let hull = shapes::cuboid(Vector3::new(1.0, 0.25, 1.0), 1).unwrap();
+    let mut scratch = Scratch::new(&hull.as_hull());
+    let params = HydrodynamicParams { slamming: HydrodynamicParams::default().slamming, ..HydrodynamicParams::none() };
+    let motion = BodyMotion {
+        linear_velocity: Vector3::new(0.0, -speed, 0.0),
+        angular_velocity: Vector3::zeros(),
+        mass: 1000.0,
+    };
+    let water = FlatWater::new(0.0);
+    let steps = (0.5 / dt).round() as usize;
+    let mut impulse = 0.0;
+    for k in 0..=steps {
+        let y = 0.25 + 0.1 - speed * dt * k as f64;
+        let pose = BodyPose::new(Isometry3::translation(0.0, y, 0.0), Point3::origin());
+        let input = StepInput::new(pose, &water).dt(dt).motion(motion).params(params);
+        impulse += scratch.compute(&hull.as_hull(), &input).unwrap().breakdown[ForceKind::Slamming].force.y * dt;
+    }
+    impulse
+}
+
+#[test]
+fn the_slamming_impulse_does_not_depend_on_the_step() {
+    // The flux jumps when the flat bottom enters: a per-step difference made the force grow
+    // with the step rate (12 N at 1/30 s, 194 N at 1/120 s for this entry). The rate filtered
+    // over τ_stop gives the same impulse at every step.
+    let finest = slam_impulse(3.0, 1.0 / 480.0);
+    for dt in [1.0 / 30.0, 1.0 / 60.0, 1.0 / 120.0, 1.0 / 240.0] {
+        let impulse = slam_impulse(3.0, dt);
+        assert!((impulse / finest - 1.0).abs() < 0.05, "impulse {impulse} N·s at dt = {dt} vs {finest} N·s at 1/480 s");
+    }
+}
+
+#[test]
+fn default_slamming_stops_a_hard_flat_entry_and_spares_a_gentle_one() {
+    // The calibration: a flat 3 m/s entry loses a substantial share of its momentum to the
+    // slam; a 0.5 m/s one almost none.
+    let hard = slam_impulse(3.0, 1.0 / 60.0) / (1000.0 * 3.0);
+    let gentle = slam_impulse(0.5, 1.0 / 60.0) / (1000.0 * 0.5);
+    assert!((0.1..0.6).contains(&hard), "a 3 m/s flat entry loses {hard} of its momentum");
+    assert!(gentle < 0.02, "a 0.5 m/s flat entry loses {gentle} of its momentum");
 }

@@ -39,15 +39,24 @@
 //!
 //! ## Slamming, with the units made right
 //!
-//! For each hull triangle `i` the solver keeps the swept-volume rate of its submerged part,
-//! `Qᵢ = Σ A_p (v_p · n)` over its pieces (m³/s, positive when pushing into the water), from
-//! one step to the next ([`StepBuffers::previous_flux`](crate::StepBuffers::previous_flux)).
-//! Its pseudo-acceleration is `Γᵢ = (Qᵢ − Qᵢ_prev) / (Aᵢ Δt)` (m/s², `Aᵢ` the whole triangle's
-//! area). Kerner's "stopping force" `F_stop = m |v| (2 A_sub / S)` is a momentum as printed
-//! (kg·m/s); hull divides it by a stopping time `τ_stop` (s): `F_stop = m |v̄ᵢ| (2 A_sub,i / S) / τ_stop`,
-//! the force that stops the triangle's share of the body's momentum in `τ_stop`. The default
-//! `τ_stop = 1 s` gives the printed numbers in newtons; a smaller `τ_stop` makes harder slams.
-//! The force acts at the centroid of the triangle's submerged part, against its mean
+//! For each hull triangle `i` the solver computes the swept-volume rate of its submerged part,
+//! `Qᵢ = Σ A_p (v_p · n)` over its pieces (m³/s, positive when pushing into the water), and
+//! keeps its value low-pass filtered over the stopping time `τ_stop`,
+//! `Q̄ᵢ ← Q̄ᵢ + β (Qᵢ − Q̄ᵢ)` with `β = 1 − e^(−Δt/τ_stop)`, from one step to the next
+//! ([`StepBuffers::previous_flux`](crate::StepBuffers::previous_flux)). Its pseudo-acceleration
+//! is the rate of change of `Qᵢ` per unit area, `Γᵢ = β (Qᵢ − Q̄ᵢ) / (Aᵢ Δt)` (m/s², `Aᵢ` the
+//! whole triangle's area, `Q̄ᵢ` the filtered value before this step): for a face entering
+//! steadily it is `dQᵢ/dt / Aᵢ`; for a flat face wetted at once at speed `v` it is the
+//! step's mean of `v/τ_stop · e^(−t/τ_stop)`, so the slam lasts about `τ_stop` whatever the
+//! step. (Kerner's per-step difference `ΔQᵢ/(Aᵢ Δt)` made the force grow with the step rate:
+//! 12 N at 1/30 s and 194 N at 1/120 s for one flat entry.) Kerner's "stopping force"
+//! `F_stop = m |v| (2 A_sub / S)` is a momentum as printed (kg·m/s); hull divides it by
+//! `τ_stop`: `F_stop = m |v̄ᵢ| (2 A_sub,i / S) / τ_stop`, the force that stops the triangle's
+//! share of the body's momentum in `τ_stop`. The defaults, `τ_stop = 0.05 s`,
+//! `Γ_max = 60 m/s²` (the full force for a flat face entering at `Γ_max τ_stop = 3 m/s`) and
+//! `p = 2`, take a third of a flat box's momentum at a 3 m/s entry and under 2 % at 0.5 m/s
+//! (tests/hydrodynamics.rs). The force acts at the centroid of the triangle's submerged part,
+//! against its mean
 //! velocity `v̄ᵢ`, only when `Γᵢ > 0` and the face moves into the water (`cos θ > 0`).
 
 use nalgebra::Vector3;
@@ -152,7 +161,8 @@ pub struct Slamming<T> {
     /// `p ≥ 2`: how sharply the force ramps up with `Γ/Γ_max`. Raise it to keep small
     /// entries soft.
     pub power: T,
-    /// `τ_stop`, s (see the module docs). Lower it for harder slams.
+    /// `τ_stop`, s: the slam's duration and the time it stops the face's share of momentum
+    /// in (see the module docs). Lower it for shorter, harder slams.
     pub stopping_time: T,
 }
 
@@ -207,7 +217,11 @@ impl<T: Real> Default for HydrodynamicParams<T> {
                 falloff: T::lit(0.5),
                 reference_speed: T::one(),
             }),
-            slamming: Some(Slamming { max_acceleration: T::lit(1000.0), power: T::lit(2.0), stopping_time: T::one() }),
+            slamming: Some(Slamming {
+                max_acceleration: T::lit(60.0),
+                power: T::lit(2.0),
+                stopping_time: T::lit(0.05),
+            }),
             air: Some(AirResistance { density: T::lit(1.225), coefficient: T::lit(0.8), wind: Vector3::zeros() }),
         }
     }
@@ -501,7 +515,9 @@ impl<T: Real> CutTriangleSums<T> {
 
 /// The per-triangle part of the hydrodynamic terms, fed by the solver's single pass.
 pub(crate) struct HydrodynamicPass<'a, T: Real> {
-    dt: T,
+    /// The slamming filter's `β = 1 − e^(−Δt/τ_stop)` and `β / Δt` (see the module docs).
+    slam_blend: T,
+    slam_rate: T,
     motion: BodyMotion<T>,
     params: &'a HydrodynamicParams<T>,
     hull_area: T,
@@ -685,8 +701,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             translation: motion.linear_velocity - air.wind,
             rotation: motion.angular_velocity,
         });
+        let slam_blend = params.slamming.as_ref().map_or(T::one(), |s| T::one() - (-dt / s.stopping_time).exp());
         Self {
-            dt,
+            slam_blend,
+            slam_rate: slam_blend / dt,
             motion,
             params,
             hull_area,
@@ -797,7 +815,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             let mut previous = [T::lit(f64::NAN); LANES];
             for l in (0..LANES).filter(|&l| whole[l] != zero) {
                 let t = block.triangles[l] as usize;
-                previous[l] = core::mem::replace(&mut self.previous_flux[t], k.flux[l]);
+                previous[l] = self.previous_flux[t];
+                self.previous_flux[t] = self.filtered(previous[l], k.flux[l]);
             }
             self.slam_lanes(&k, &g, &previous);
         }
@@ -962,6 +981,13 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         }
     }
 
+    /// The slamming history's next value: the filtered flux `Q̄ + β (Q − Q̄)`, or `Q` itself
+    /// where there is no history yet (`Q̄` NaN).
+    #[inline(always)]
+    fn filtered(&self, history: T, flux: T) -> T {
+        if history.is_finite() { history + (flux - history) * self.slam_blend } else { flux }
+    }
+
     /// The slamming force on a hull triangle whose wetted part (area `wet_area`, centroid
     /// `at`) moves at `velocity` (speed `speed`, `cos θ` to the outward normal), from its
     /// swept-volume rate `flux` and the previous step's `previous` (NaN: no history yet, record
@@ -984,7 +1010,7 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         if !previous.is_finite() {
             return;
         }
-        let gamma = (flux - previous) / (full_area * self.dt);
+        let gamma = (flux - previous) * self.slam_rate / full_area;
         if gamma > zero {
             let ramp = falloff_pow((gamma / s.max_acceleration).min(T::one()), s.power);
             let stopping = self.motion.mass * speed * (T::lit(2.0) * wet_area / self.hull_area) / s.stopping_time;
@@ -1004,7 +1030,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         let sums = self.triangle;
         self.triangle = CutTriangleSums::zero();
         if self.params.slamming.is_some() {
-            let previous = core::mem::replace(&mut self.previous_flux[t], sums.flux);
+            let previous = self.previous_flux[t];
+            self.previous_flux[t] = self.filtered(previous, sums.flux);
             if sums.area > zero && full_area > zero {
                 let mean_velocity = sums.velocity / sums.area;
                 let speed = mean_velocity.norm();
@@ -1043,7 +1070,8 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
         if self.params.slamming.is_some() {
             for (t, d) in block.triangles.iter().zip(dry) {
                 if *d != T::zero() {
-                    self.previous_flux[*t as usize] = T::zero();
+                    let t = *t as usize;
+                    self.previous_flux[t] = self.filtered(self.previous_flux[t], T::zero());
                 }
             }
         }

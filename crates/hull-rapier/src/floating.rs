@@ -3,13 +3,13 @@
 use std::sync::Arc;
 
 use hull_core::hydrodynamics::damping_wrench;
-use hull_core::nalgebra::{Point3, Vector3};
+use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::WaterSurface;
 use hull_core::{
     BodyMotion, BodyPose, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput,
     Submerged, WaterForces, WaterlineSegment, Wrench,
 };
-use rapier3d::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
+use rapier3d::dynamics::{IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d::geometry::ColliderSet;
 use rapier3d::pipeline::PhysicsWorld;
 
@@ -179,7 +179,7 @@ impl FloatingBody {
         rb: Option<&RigidBody>,
         water: &W,
         time: f32,
-        dt: f32,
+        solver: &IntegrationParameters,
         fluid: &Fluid<f32>,
         set_params: &HydrodynamicParams<f32>,
     ) {
@@ -193,7 +193,7 @@ impl FloatingBody {
             self.status = Err(SkipReason::NotDynamic);
             return;
         }
-        match self.compute_dynamic(rb, water, time, dt, fluid, set_params) {
+        match self.compute_dynamic(rb, water, time, solver, fluid, set_params) {
             Ok(forces) => {
                 self.forces = forces;
                 self.status = Ok(());
@@ -207,15 +207,25 @@ impl FloatingBody {
         rb: &RigidBody,
         water: &W,
         time: f32,
-        dt: f32,
+        solver: &IntegrationParameters,
         fluid: &Fluid<f32>,
         set_params: &HydrodynamicParams<f32>,
     ) -> Result<BodyForces, SkipReason> {
         let params = self.params.unwrap_or(*set_params);
-        let isometry = convert::isometry(rb.position());
-        let pose = BodyPose::new(isometry, convert::point(rb.local_center_of_mass()));
+        let dt = solver.dt;
         let linear_velocity = convert::vector(rb.linvel());
         let angular_velocity = convert::vector(rb.angvel());
+        let substeps = solver.num_solver_iterations.max(1) + rb.additional_solver_iterations();
+        let lead = lead_time(dt, substeps);
+        let isometry = predicted(
+            &convert::isometry(rb.position()),
+            &convert::point(rb.local_center_of_mass()),
+            &linear_velocity,
+            &angular_velocity,
+            lead,
+        );
+        let time = time + lead;
+        let pose = BodyPose::new(isometry, convert::point(rb.local_center_of_mass()));
         let com_ws = pose.center_of_mass_ws();
         // Damping acts on the body once, with the wetted ratio of all hulls; each hull gets
         // the slamming mass share of its area. Every other kind is summed over the hulls as
@@ -445,41 +455,83 @@ impl FloatingBodySet {
 
 /// ## The per-step update
 impl FloatingBodySet {
-    /// Computes and applies the water forces on every registered body for a step of `dt`
-    /// seconds, then advances the water time by `dt`. Call it before every physics step.
+    /// Computes and applies the water forces on every registered body for the coming physics
+    /// step of `solver.dt` seconds, then advances the water time by `solver.dt`. Call it before
+    /// every physics step, with the integration parameters that step uses.
+    ///
+    /// The forces are evaluated at the pose each body is predicted to have [`lead_time`]
+    /// after the step's start (constant velocity), with the water at that time too: with
+    /// rapier's substeps this is what keeps a floating body's free heave and roll at constant
+    /// amplitude (TESTING.md, the coupling's energy tests). [`BodyForces::center_of_mass`] and
+    /// the pieces are those of that pose.
     ///
     /// Never panics on bad state: a removed or no-longer-dynamic body, or a step the solver
     /// refuses (NaN state, a water query outside a height field...), is skipped with the
     /// reason in [`FloatingBody::status`], and no non-finite force reaches rapier.
-    pub fn update<W: WaterSurface<f32> + Sync + ?Sized>(&mut self, bodies: &mut RigidBodySet, water: &W, dt: f32) {
+    pub fn update<W: WaterSurface<f32> + Sync + ?Sized>(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        water: &W,
+        solver: &IntegrationParameters,
+    ) {
         let (time, fluid, params) = (self.time, self.fluid, self.params);
         let read: &RigidBodySet = bodies;
         #[cfg(feature = "parallel")]
         if self.parallel {
             use rayon::prelude::*;
             self.bodies.par_iter_mut().flatten().for_each(|fb| {
-                fb.compute(read.get(fb.body), water, time, dt, &fluid, &params);
+                fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
             });
         } else {
             for fb in self.bodies.iter_mut().flatten() {
-                fb.compute(read.get(fb.body), water, time, dt, &fluid, &params);
+                fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
             }
         }
         #[cfg(not(feature = "parallel"))]
         for fb in self.bodies.iter_mut().flatten() {
-            fb.compute(read.get(fb.body), water, time, dt, &fluid, &params);
+            fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
         }
         for fb in self.bodies.iter_mut().flatten() {
             fb.apply(bodies);
         }
-        self.time += dt;
+        self.time += solver.dt;
     }
 
-    /// [`FloatingBodySet::update`] for a [`PhysicsWorld`], with its time step.
+    /// [`FloatingBodySet::update`] for a [`PhysicsWorld`], with its integration parameters.
     pub fn update_world<W: WaterSurface<f32> + Sync + ?Sized>(&mut self, world: &mut PhysicsWorld, water: &W) {
-        let dt = world.integration_parameters.dt;
-        self.update(&mut world.bodies, water, dt);
+        self.update(&mut world.bodies, water, &world.integration_parameters);
     }
+}
+
+/// How far ahead of the step's start the forces are evaluated, s: `(N − 1)/(2N) · dt` for
+/// rapier's `N` substeps.
+///
+/// Rapier holds an external force through its `N` substeps while the position moves with
+/// the velocity of each substep, so a step from `(x, v)` under a force `F` ends at
+/// `x + dt v + (N + 1)/(2N) dt² F/m` with `v + dt F/m`. For a stiffness `k` evaluated at
+/// `x + τ v`, the determinant of that linear map is `1 + (1 − (N + 1)/(2N) − τ/dt) k dt²/m`,
+/// so the step gains energy (by `(N − 1)/(4N) (ω dt)²` per step for the start pose, a damping
+/// ratio of `−(N − 1)/(4N) ω dt`: −0.011 for a 1 m cube at 60 Hz) unless `τ = (N − 1)/(2N) dt`,
+/// where the map preserves area and so the amplitude. `N = 1` gives `τ = 0`: plain symplectic
+/// Euler.
+pub fn lead_time(dt: f32, substeps: usize) -> f32 {
+    let n = substeps.max(1) as f32;
+    (n - 1.0) / (2.0 * n) * dt
+}
+
+/// The pose a body at `position` reaches after `lead` seconds at constant velocity: its centre
+/// of mass (`local_com`, body frame) moves by `lead · v`, and it turns by `lead · ω` about it.
+fn predicted(
+    position: &Isometry3<f32>,
+    local_com: &Point3<f32>,
+    linear_velocity: &Vector3<f32>,
+    angular_velocity: &Vector3<f32>,
+    lead: f32,
+) -> Isometry3<f32> {
+    let com = position * local_com + linear_velocity * lead;
+    let rotation = UnitQuaternion::from_scaled_axis(angular_velocity * lead) * position.rotation;
+    let translation = com - rotation * local_com;
+    Isometry3::from_parts(Translation3::from(translation), rotation)
 }
 
 fn shared(meshes: Vec<OwnedHull<f32>>) -> Vec<Arc<OwnedHull<f32>>> {

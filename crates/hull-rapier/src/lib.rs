@@ -36,6 +36,11 @@
 //! it too, so that the next update does not take back a force that is no longer there.
 //! [`FloatingBodySet::remove`] takes the controller's forces off the body.
 //!
+//! The forces are those of the pose each body reaches [`lead_time`] after the step's start
+//! at its current velocity, `(N − 1)/(2N) dt` for rapier's `N` substeps: evaluated at the
+//! start pose, a force held through the substeps while the position moves lags it and pumps
+//! energy into every oscillation (see [`lead_time`]).
+//!
 //! The water force is applied at the centre of mass together with its torque about it
 //! (world frame). Bodies whose hulls touch the water are woken up; a floating body is never
 //! left asleep in mid-air by the controller.
@@ -56,7 +61,7 @@ mod propulsion;
 pub mod record;
 
 pub use error::{HullRapierError, SkipReason};
-pub use floating::{BodyForces, FloatingBody, FloatingBodyHandle, FloatingBodySet, HullPart};
+pub use floating::{BodyForces, FloatingBody, FloatingBodyHandle, FloatingBodySet, HullPart, lead_time};
 pub use hull_source::{HullSource, ShapeResolution, hull_from_collider};
 pub use propulsion::{Rudder, Thruster};
 
