@@ -147,7 +147,11 @@ fn breakdown_sums_to_the_total() {
     let out = step(&mut scratch, &hull, pose, motion, Vector3::zeros(), &all_on());
     let total = out.breakdown.total();
     assert_eq!((total.force, total.torque), (out.force, out.torque));
-    assert!(out.breakdown.iter().skip(1).all(|(_, w)| w.force.norm() > 0.0), "{:?}", out.breakdown);
+    // Every hydrodynamic kind acts, but radiation, which the integrator adapter applies
+    // (tests/radiation.rs): hull-core's step leaves it zero.
+    for (kind, w) in out.breakdown.iter().skip(1) {
+        assert_eq!(w.force.norm() > 0.0, kind != ForceKind::Radiation, "{kind}: {:?}", out.breakdown);
+    }
 }
 
 fn drag_at(speed: f64, params: &HydrodynamicParams<f64>) -> WaterForces<f64> {

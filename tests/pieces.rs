@@ -458,7 +458,9 @@ fn compare_every_force<W: WaterSurface<f64>>(label: &str, water: &W) {
         assert!(crossing > 20, "{label}, {name}: {crossing} of 40 steps cross the surface");
         // The terms did act (a test of nothing would pass too).
         for kind in ForceKind::ALL {
-            assert!(acted[kind.index()] || kind == ForceKind::Slamming, "{label}, {name}: {kind} never acted");
+            // Radiation is the integrator adapter's (hull-core leaves it zero).
+            let silent = [ForceKind::Slamming, ForceKind::Radiation].contains(&kind);
+            assert!(acted[kind.index()] || silent, "{label}, {name}: {kind} never acted");
         }
     }
 }

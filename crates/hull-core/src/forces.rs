@@ -68,15 +68,28 @@ pub enum ForceKind {
     Slamming,
     /// Air resistance on the dry part.
     Air,
+    /// Radiation: the added mass and wave damping of the body's own motion (6 × 6
+    /// matrices, [`RadiationCoefficients`](crate::radiation::RadiationCoefficients)). A
+    /// body-level term that needs the body's mass: applied by the integrator adapter
+    /// (hull-rapier); hull-core's step returns zero for it.
+    Radiation,
 }
 
 impl ForceKind {
     /// How many kinds there are.
-    pub const COUNT: usize = 7;
+    pub const COUNT: usize = 8;
 
     /// Every kind, in order.
-    pub const ALL: [ForceKind; Self::COUNT] =
-        [Self::Hydrostatic, Self::Damping, Self::Viscous, Self::PressureDrag, Self::Suction, Self::Slamming, Self::Air];
+    pub const ALL: [ForceKind; Self::COUNT] = [
+        Self::Hydrostatic,
+        Self::Damping,
+        Self::Viscous,
+        Self::PressureDrag,
+        Self::Suction,
+        Self::Slamming,
+        Self::Air,
+        Self::Radiation,
+    ];
 
     /// The kind's position in [`ForceKind::ALL`].
     #[inline]
@@ -95,6 +108,7 @@ impl ForceKind {
             Self::Suction => "suction",
             Self::Slamming => "slamming",
             Self::Air => "air",
+            Self::Radiation => "radiation",
         }
     }
 
@@ -204,8 +218,9 @@ mod tests {
         let mut b = a;
         b += a;
         assert_eq!(b[ForceKind::Air].force.x, 12.0);
-        assert_eq!(a.total().force.x, 21.0);
-        assert_eq!(a.total().torque.z, 7.0);
+        // 0 + 1 + ... + 7 over the eight kinds.
+        assert_eq!(a.total().force.x, 28.0);
+        assert_eq!(a.total().torque.z, 8.0);
         assert_eq!(a.iter().count(), ForceKind::COUNT);
         assert!(a.is_finite());
         a[ForceKind::Suction].force.y = f64::NAN;

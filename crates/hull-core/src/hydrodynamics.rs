@@ -177,6 +177,17 @@ pub struct AirResistance<T: nalgebra::Scalar> {
     pub wind: Vector3<T>,
 }
 
+/// The radiation term's switch and scales. The added-mass and wave-damping matrices are the
+/// body's own ([`RadiationCoefficients`](crate::radiation::RadiationCoefficients), given
+/// to the integrator adapter with the body); these scale them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radiation<T> {
+    /// Multiplies the body's added-mass matrix (1 by default; ≥ 0).
+    pub added_mass_scale: T,
+    /// Multiplies the body's wave-damping matrix (1 by default; ≥ 0).
+    pub damping_scale: T,
+}
+
 /// Which hydrodynamic forces act, and their coefficients. `None` switches a term off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HydrodynamicParams<T: nalgebra::Scalar> {
@@ -189,10 +200,13 @@ pub struct HydrodynamicParams<T: nalgebra::Scalar> {
     pub pressure_drag: Option<PressureDrag<T>>,
     /// Kerner's defaults: `C_SD1 = C_SD2 = 100 N/m²`, `f_S = 0.5`, `v_r = 1 m/s`.
     pub suction: Option<Suction<T>>,
-    /// Default `Γ_max = 1000 m/s²`, `p = 2`, `τ_stop = 1 s`.
+    /// Default `Γ_max = 60 m/s²`, `p = 2`, `τ_stop = 0.05 s`.
     pub slamming: Option<Slamming<T>>,
     /// Default `ρ_air = 1.225 kg/m³`, `C_air = 0.8`, no wind.
     pub air: Option<AirResistance<T>>,
+    /// On by default, both scales 1: the body's radiation coefficients, where it has them,
+    /// act as given (hull-rapier's `FloatingBody::radiation`).
+    pub radiation: Option<Radiation<T>>,
 }
 
 impl<T: Real> Default for HydrodynamicParams<T> {
@@ -223,6 +237,7 @@ impl<T: Real> Default for HydrodynamicParams<T> {
                 stopping_time: T::lit(0.05),
             }),
             air: Some(AirResistance { density: T::lit(1.225), coefficient: T::lit(0.8), wind: Vector3::zeros() }),
+            radiation: Some(Radiation { added_mass_scale: T::one(), damping_scale: T::one() }),
         }
     }
 }
@@ -230,7 +245,15 @@ impl<T: Real> Default for HydrodynamicParams<T> {
 impl<T: Real> HydrodynamicParams<T> {
     /// Every term off: hydrostatics only.
     pub fn none() -> Self {
-        Self { damping: None, viscous: None, pressure_drag: None, suction: None, slamming: None, air: None }
+        Self {
+            damping: None,
+            viscous: None,
+            pressure_drag: None,
+            suction: None,
+            slamming: None,
+            air: None,
+            radiation: None,
+        }
     }
 
     /// Every term on: [`HydrodynamicParams::default`]'s, and damping with zero coefficients
@@ -290,6 +313,9 @@ impl<T: Real> HydrodynamicParams<T> {
         if let Some(a) = &self.air {
             check(nonneg(a.density) && nonneg(a.coefficient), "air.coefficients")?;
             check(a.wind.iter().all(|w| w.is_finite()), "air.wind")?;
+        }
+        if let Some(r) = &self.radiation {
+            check(nonneg(r.added_mass_scale) && nonneg(r.damping_scale), "radiation.scales")?;
         }
         Ok(())
     }
@@ -387,6 +413,7 @@ macro_rules! hydrodynamic_terms {
 }
 
 hydrodynamic_terms! {
+    Radiation => radiation: Radiation { added_mass_scale, damping_scale }
     Damping => damping: Damping { linear, linear_quadratic, angular, angular_quadratic }
     Viscous => viscous: ViscousResistance { kinematic_viscosity, form_factor, min_reynolds }
     PressureDrag => pressure_drag: PressureDrag { linear, quadratic, falloff, reference_speed }

@@ -64,6 +64,7 @@ pub mod hydrostatics;
 mod lanes;
 mod pass;
 pub mod pieces;
+pub mod radiation;
 mod real;
 #[cfg(feature = "alloc")]
 pub mod shapes;

@@ -2,7 +2,8 @@
 //! `f64` at the Python boundary.
 
 use hull_core::HydrodynamicParams;
-use hull_core::nalgebra::{Matrix3, Point3, Quaternion, UnitQuaternion, Vector3};
+use hull_core::nalgebra::{Matrix3, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3};
+use hull_core::radiation::RadiationCoefficients;
 use hull_rapier::record::{RecordOptions, Recorder, WaterPatch};
 use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullSource, Rudder, Thruster};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -160,7 +161,13 @@ impl World {
     /// that of the hull filled uniformly to `mass`. `center_of_mass` defaults to the hull's
     /// centroid. A convex-hull collider of the mesh makes it collide with the seabed and the
     /// other bodies.
-    #[pyo3(signature = (hull, mass, *, center_of_mass = None, inertia = None, position = None, rotation = None, linear_damping = 0.0, angular_damping = 0.0, params = None))]
+    ///
+    /// `added_mass` and `radiation_damping`, each a `(6, 6)` array (body frame, about the
+    /// centre of mass, rows and columns `x, y, z, rx, ry, rz`; kg, kg·m, kg·m² and N·s/m,
+    /// N·s, N·m·s), are the body's radiation coefficients (`hull.radiation_from_capytaine`
+    /// computes them); either alone means zeros for the other. They act while the
+    /// parameters' `radiation` term is on (by default).
+    #[pyo3(signature = (hull, mass, *, center_of_mass = None, inertia = None, position = None, rotation = None, linear_damping = 0.0, angular_damping = 0.0, params = None, added_mass = None, radiation_damping = None))]
     #[allow(clippy::too_many_arguments)]
     fn add_body(
         slf: &Bound<'_, Self>,
@@ -173,6 +180,8 @@ impl World {
         linear_damping: f64,
         angular_damping: f64,
         params: Option<&Bound<'_, PyAny>>,
+        added_mass: Option<&Bound<'_, PyAny>>,
+        radiation_damping: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Body> {
         let mass = scalar(mass, "mass")?;
         if mass <= 0.0 {
@@ -217,6 +226,7 @@ impl World {
         };
         let (linear_damping, angular_damping) =
             (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
+        let radiation = radiation_coefficients(added_mass, radiation_damping)?;
 
         // Before anything is inserted: a mesh that is invalid in f32 then leaves no body behind.
         let mesh32 = hull.single_precision()?;
@@ -246,6 +256,7 @@ impl World {
             .map_err(|e| argument(e.to_string()))?;
         let fb = floating.get_mut(handle).expect("just inserted");
         fb.params = params.as_ref().map(params32);
+        fb.radiation = radiation;
         // Python reads the pieces (`Body.forces`, the recordings): kept unless switched off.
         fb.keep_pieces = true;
         this.entries.push(Entry { body, floating: handle });
@@ -588,4 +599,37 @@ impl Body {
             Ok(())
         })
     }
+}
+
+/// A `(6, 6)` array argument, or zeros when absent.
+fn matrix6(value: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Matrix6<f32>>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else { return Ok(None) };
+    let (data, shape) = floats(value, name)?;
+    if shape != [6, 6] {
+        return Err(argument(format!("{name}: expected shape (6, 6), got {shape:?}")));
+    }
+    if let Some(x) = data.iter().find(|x| !x.is_finite()) {
+        return Err(argument(format!("{name}: expected finite numbers, got {x}")));
+    }
+    Ok(Some(Matrix6::from_row_slice(&data).map(|x| x as f32)))
+}
+
+/// The body's radiation coefficients from `add_body`'s arguments.
+fn radiation_coefficients(
+    added_mass: Option<&Bound<'_, PyAny>>,
+    damping: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<RadiationCoefficients<f32>>> {
+    let (a, b) = (matrix6(added_mass, "added_mass")?, matrix6(damping, "radiation_damping")?);
+    if a.is_none() && b.is_none() {
+        return Ok(None);
+    }
+    RadiationCoefficients::new(a.unwrap_or_else(Matrix6::zeros), b.unwrap_or_else(Matrix6::zeros))
+        .map(Some)
+        .map_err(|e| match e {
+            hull_core::StepError::InvalidParameter { name } => argument(format!(
+                "{}: expected a symmetric positive semi-definite (6, 6) matrix (its symmetric part has a negative eigenvalue)",
+                if name == "radiation.added_mass" { "added_mass" } else { "radiation_damping" }
+            )),
+            other => argument(other.to_string()),
+        })
 }

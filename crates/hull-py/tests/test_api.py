@@ -53,7 +53,7 @@ def test_breakdown_sums_to_the_total_and_arrays_have_their_shapes() -> None:
     f = hull.compute(h, hull.FlatWater(current=(0.5, 0.0, 0.0)), (0, -0.2, 0), (0, 0, 0, 1), linear_velocity=(3.0, -0.5, 0.2), angular_velocity=(0.1, 0.2, 0.0))
     total = sum(w.force for w in f.breakdown.values())
     np.testing.assert_allclose(total, f.force, rtol=1e-12, atol=1e-9)
-    assert set(f.breakdown) == {"hydrostatic", "damping", "viscous", "pressure_drag", "suction", "slamming", "air"}
+    assert set(f.breakdown) == {"hydrostatic", "damping", "viscous", "pressure_drag", "suction", "slamming", "air", "radiation"}
     assert f.submerged_triangles.shape[1:] == (3, 3)
     assert f.submerged_depths.shape == f.submerged_triangles.shape[:2]
     assert f.waterline.shape[1:] == (2, 3)

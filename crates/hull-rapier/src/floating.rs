@@ -3,7 +3,8 @@
 use std::sync::Arc;
 
 use hull_core::hydrodynamics::damping_wrench;
-use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use hull_core::nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use hull_core::radiation::RadiationCoefficients;
 use hull_core::water::WaterSurface;
 use hull_core::{
     BodyMotion, BodyPose, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput,
@@ -128,6 +129,13 @@ pub struct FloatingBody {
     /// for the bodies whose wetted surface you draw or record; it costs up to about 1.5× the
     /// step (BENCHMARKS.md).
     pub keep_pieces: bool,
+    /// The body's added mass and wave damping (body frame, about the centre of mass), or
+    /// `None` for none. When set, and the radiation term is on in the parameters (it is by
+    /// default), every force the set applies is folded through `M (M + A)⁻¹` and the damping
+    /// `−B (v_rel, ω)` added (see [`hull_core::radiation`]); the difference it makes is the
+    /// breakdown's [`ForceKind::Radiation`]. Python's `hull.radiation_from_capytaine`
+    /// computes them for a hull.
+    pub radiation: Option<RadiationCoefficients<f32>>,
     applied: Wrench<f32>,
     forces: BodyForces,
     status: Result<(), SkipReason>,
@@ -266,6 +274,26 @@ impl FloatingBody {
         let water_total = out.breakdown.total();
         out.force = water_total.force + out.propulsion.force;
         out.torque = water_total.torque + out.propulsion.torque;
+        if let (Some(scales), Some(coefficients)) = (&params.radiation, &self.radiation) {
+            let other = Wrench { force: out.force, torque: out.torque };
+            let gravity = Vector3::new(0.0, -fluid.gravity * rb.mass() * rb.gravity_scale(), 0.0);
+            let relative = linear_velocity - water.velocity(&com_ws, time);
+            let w = coefficients
+                .wrench(
+                    scales,
+                    &isometry.rotation,
+                    rb.mass(),
+                    &world_inertia(rb, &isometry.rotation),
+                    &gravity,
+                    &other,
+                    &relative,
+                    &angular_velocity,
+                )
+                .map_err(SkipReason::Solver)?;
+            out.breakdown[ForceKind::Radiation] = w;
+            out.force += w.force;
+            out.torque += w.torque;
+        }
         let finite = out.force.iter().chain(out.torque.iter()).all(|c| c.is_finite());
         if !finite {
             return Err(SkipReason::Solver(hull_core::StepError::NonFiniteResult));
@@ -381,6 +409,7 @@ impl FloatingBodySet {
             rudders: Vec::new(),
             params: None,
             keep_pieces: false,
+            radiation: None,
             applied: Wrench::zero(),
             forces: BodyForces::zero(com, hull_area),
             status: Ok(()),
@@ -501,6 +530,14 @@ impl FloatingBodySet {
     pub fn update_world<W: WaterSurface<f32> + Sync + ?Sized>(&mut self, world: &mut PhysicsWorld, water: &W) {
         self.update(&mut world.bodies, water, &world.integration_parameters);
     }
+}
+
+/// The body's inertia tensor about its centre of mass, world frame, at `rotation`, kg·m².
+fn world_inertia(rb: &RigidBody, rotation: &UnitQuaternion<f32>) -> Matrix3<f32> {
+    let props = &rb.mass_properties().local_mprops;
+    let frame = UnitQuaternion::new_unchecked(Quaternion::from(props.principal_inertia_local_frame));
+    let axes = (rotation * frame).to_rotation_matrix().into_inner();
+    axes * Matrix3::from_diagonal(&convert::vector(props.principal_inertia())) * axes.transpose()
 }
 
 /// How far ahead of the step's start the forces are evaluated, s: `(N − 1)/(2N) · dt` for

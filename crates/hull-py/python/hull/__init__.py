@@ -42,6 +42,8 @@ from ._hull import (
 )
 
 __all__ = [
+    "RadiationCoefficients",
+    "radiation_from_capytaine",
     "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
@@ -269,6 +271,145 @@ def equilibrium(
         rotation=q,
         force=f.force - np.array([0.0, weight, 0.0]),
         torque=f.torque,
+    )
+
+
+
+_CAPYTAINE_DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
+# hull's axes (x, y up, z) in capytaine's (x, y, z up): x_c = x, y_c = -z, z_c = y. Rotations
+# (pseudo-vectors) map the same way under this proper rotation.
+_TO_CAPYTAINE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class RadiationCoefficients:
+    """Added mass and radiation damping from capytaine (see :func:`radiation_from_capytaine`)."""
+
+    added_mass: npt.NDArray[np.float64]
+    """(6, 6), body frame about the centre of mass, rows and columns ``x, y, z, rx, ry, rz``."""
+    damping: npt.NDArray[np.float64]
+    """(6, 6), the same frame."""
+    frequencies: dict[str, float]
+    """The frequency (rad/s) each column was evaluated at, by degree of freedom
+    (``"x"``, ``"y"``, ... ``"rz"``): the natural frequency where there is a restoring
+    stiffness, else the heave one."""
+    periods: dict[str, float]
+    """The natural periods, s, of the degrees of freedom with a restoring stiffness, from
+    ``2 pi sqrt((M + A(w)) / C)`` solved for ``w``, each alone."""
+    damping_ratios: dict[str, float]
+    """``B / (2 sqrt(C (M + A)))`` at those periods; the logarithmic decrement is about
+    ``2 pi`` times it."""
+
+
+def _nearest_semidefinite(m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """The symmetric positive semi-definite matrix nearest ``m`` (Frobenius): its symmetric
+    part with negative eigenvalues set to zero. Columns taken at different frequencies can
+    miss definiteness by a little (a hemisphere's surge and pitch about a point below its
+    centre are one motion, their 2 x 2 block singular at any one frequency)."""
+    values, vectors = np.linalg.eigh(0.5 * (m + m.T))
+    return (vectors * np.clip(values, 0.0, None)) @ vectors.T
+
+
+def radiation_from_capytaine(
+    hull: Hull,
+    mass: float,
+    center_of_mass: Optional[Vec3] = None,
+    inertia: Optional[npt.ArrayLike] = None,
+    water: Optional[FlatWater] = None,
+) -> RadiationCoefficients:
+    """The added mass and radiation damping of ``hull`` floating upright at rest with ``mass``
+    (kg) at ``center_of_mass`` (body frame; default the centroid) and ``inertia`` (3 x 3 about
+    the centre of mass, body frame; default the uniformly filled hull's), in deep ``water``,
+    from capytaine's boundary-element solution of linear potential flow (``pip install
+    capytaine``). For ``World.add_body(..., added_mass=r.added_mass,
+    radiation_damping=r.damping)``.
+
+    The coefficients depend on the frequency; each column is taken at the natural frequency of
+    its degree of freedom (found by fixed-point iteration on ``w = sqrt(C / (M + A(w)))``),
+    and the columns of surge, sway and yaw, which have no stiffness, at the heave one. The
+    matrices are made symmetric positive semi-definite (the nearest such matrix). Runs a BEM solve per frequency: seconds to minutes, once per
+    hull and loading, not per step.
+    """
+    try:
+        import capytaine as cpt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("radiation_from_capytaine needs capytaine: pip install capytaine") from e
+    hull = _check_hull(hull)
+    mass = _positive(mass, "mass")
+    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
+    water = FlatWater() if water is None else water
+    if not isinstance(water, FlatWater):
+        raise ArgumentError("water: capytaine's coefficients are for still water; give a hull.FlatWater")
+    inertia_b = hull.inertia(mass) if inertia is None else np.asarray(inertia, dtype=np.float64)
+    if inertia is None:
+        d = com - hull.centroid
+        inertia_b = inertia_b + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+    if inertia_b.shape != (3, 3):
+        raise ArgumentError(f"inertia: expected shape (3, 3), got {inertia_b.shape}")
+    rest = equilibrium(hull, mass, com, water)
+    if abs(rest.heel) > 1e-6 or abs(rest.trim) > 1e-6:
+        raise ArgumentError("hull: it does not float upright (heel and trim 0); capytaine's coefficients here are for the upright hull")
+    # The hull at rest: world = body + position; the water surface at y = level.
+    points = hull.vertices + rest.position - np.array([0.0, water.level, 0.0])
+    cog = com + rest.position - np.array([0.0, water.level, 0.0])
+    mesh = cpt.Mesh(vertices=points @ _TO_CAPYTAINE.T, faces=hull.triangles)
+    cog_c = _TO_CAPYTAINE @ cog
+    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=cog_c), center_of_mass=cog_c)
+    body = body.immersed_part()
+    rho, g = water.density, water.gravity
+    turn = np.kron(np.eye(2), _TO_CAPYTAINE)
+    generalised = np.zeros((6, 6))
+    generalised[:3, :3] = mass * np.eye(3)
+    generalised[3:, 3:] = inertia_b
+    m_c = turn @ generalised @ turn.T
+    stiffness = np.asarray(body.compute_hydrostatic_stiffness(rho=rho, g=g).values)
+    solver = cpt.BEMSolver()
+
+    def solve(omega: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        problems = [cpt.RadiationProblem(body=body, radiating_dof=d, omega=omega, rho=rho, g=g) for d in _CAPYTAINE_DOFS]
+        results = solver.solve_all(problems, progress_bar=False)
+        a = np.array([[r.added_mass[i] for r in results] for i in _CAPYTAINE_DOFS])
+        b = np.array([[r.radiation_damping[i] for r in results] for i in _CAPYTAINE_DOFS])
+        return a, b
+
+    def natural(j: int) -> tuple[float, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        a_inf, _ = solve(np.inf)
+        omega = math.sqrt(stiffness[j, j] / (m_c[j, j] + a_inf[j, j]))
+        for _ in range(30):
+            a, b = solve(omega)
+            new = math.sqrt(stiffness[j, j] / (m_c[j, j] + a[j, j]))
+            if abs(new - omega) <= 1e-5 * omega:
+                omega = new
+                break
+            omega = new
+        a, b = solve(omega)
+        return omega, a, b
+
+    added_c, damping_c = np.zeros((6, 6)), np.zeros((6, 6))
+    frequencies_c: dict[int, float] = {}
+    periods: dict[str, float] = {}
+    ratios: dict[str, float] = {}
+    names = {0: "x", 1: "z", 2: "y", 3: "rx", 4: "rz", 5: "ry"}  # capytaine dof -> hull's axis
+    restoring = [j for j in (2, 3, 4) if stiffness[j, j] > 1e-9 * np.abs(stiffness).max()]
+    for j in restoring:
+        omega, a, b = natural(j)
+        frequencies_c[j] = omega
+        added_c[:, j], damping_c[:, j] = a[:, j], b[:, j]
+        periods[names[j]] = 2.0 * math.pi / omega
+        ratios[names[j]] = b[j, j] / (2.0 * math.sqrt(stiffness[j, j] * (m_c[j, j] + a[j, j])))
+    heave = frequencies_c.get(2, next(iter(frequencies_c.values()), 1.0))
+    a, b = solve(heave)
+    for j in (0, 1, 5):
+        frequencies_c[j] = heave
+        added_c[:, j], damping_c[:, j] = a[:, j], b[:, j]
+    added = turn.T @ _nearest_semidefinite(added_c) @ turn
+    damping = turn.T @ _nearest_semidefinite(damping_c) @ turn
+    return RadiationCoefficients(
+        added_mass=added,
+        damping=damping,
+        frequencies={names[j]: w for j, w in sorted(frequencies_c.items())},
+        periods=periods,
+        damping_ratios=ratios,
     )
 
 

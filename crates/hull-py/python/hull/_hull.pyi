@@ -289,6 +289,7 @@ class Params:
         suction: _Term = ...,
         slamming: _Term = ...,
         air: _Term = ...,
+        radiation: _Term = ...,
     ) -> "Params": ...
     @staticmethod
     def hydrostatics_only() -> "Params":
@@ -468,8 +469,12 @@ class World:
         linear_damping: float = 0.0,
         angular_damping: float = 0.0,
         params: Optional[Params] = None,
+        added_mass: Optional[_ArrayLike] = None,
+        radiation_damping: Optional[_ArrayLike] = None,
     ) -> Body:
-        """Adds a dynamic body floating on ``hull``."""
+        """Adds a dynamic body floating on ``hull``; ``added_mass`` and
+        ``radiation_damping`` are its (6, 6) radiation coefficients (body frame, about the
+        centre of mass; see ``radiation_from_capytaine``)."""
     def step(self, n: int = 1) -> None: ...
     def run(
         self,
