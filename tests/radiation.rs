@@ -6,16 +6,14 @@ use hull_core::nalgebra::Matrix6;
 use hull_core::radiation::RadiationCoefficients;
 use hull_core::water::FlatWater;
 use hull_core::{Fluid, ForceKind, HydrodynamicParams, StepError};
-use hull_rapier::{FloatingBodySet, HullSource, SkipReason};
+use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullSource, SkipReason};
 use rapier3d::prelude::*;
 
 const HZ: f32 = 60.0;
 
-/// A flat 2 × 0.5 × 2 m box of 1 000 kg in fresh water (c = ρ g A = 39 240 N/m, 0.25 m
-/// draft, GM = 1.2 m: the seed's cube, with GM = 4 mm, rolls off its heave parametrically
-/// once its heave is slow), released 5 cm low, hydrostatics and radiation only, with heave
-/// added mass `a` and damping `b`; its heave for `seconds`.
-fn box_heave(a: f32, b: f32, seconds: f32) -> Vec<f32> {
+/// The box of [`box_heave`] released 5 cm low at 60 Hz, hydrostatics and radiation only, its
+/// radiation computed at insertion.
+fn released_box() -> (PhysicsWorld, RigidBodyHandle, FloatingBodySet, FloatingBodyHandle) {
     let mut world = PhysicsWorld::default();
     world.integration_parameters.dt = 1.0 / HZ;
     let (body, _) = world.insert(
@@ -27,6 +25,15 @@ fn box_heave(a: f32, b: f32, seconds: f32) -> Vec<f32> {
     floating.params =
         HydrodynamicParams { radiation: HydrodynamicParams::default().radiation, ..HydrodynamicParams::none() };
     let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Colliders).unwrap();
+    (world, body, floating, h)
+}
+
+/// A flat 2 × 0.5 × 2 m box of 1 000 kg in fresh water (c = ρ g A = 39 240 N/m, 0.25 m
+/// draft, GM = 1.2 m: the seed's cube, with GM = 4 mm, rolls off its heave parametrically
+/// once its heave is slow), released 5 cm low, hydrostatics and radiation only, with heave
+/// added mass `a` and damping `b`; its heave for `seconds`.
+fn box_heave(a: f32, b: f32, seconds: f32) -> Vec<f32> {
+    let (mut world, body, mut floating, h) = released_box();
     let (mut added, mut damping) = (Matrix6::zeros(), Matrix6::zeros());
     added[(1, 1)] = a;
     damping[(1, 1)] = b;
@@ -137,5 +144,69 @@ fn bad_radiation_coefficients_are_typed_errors() {
     assert_eq!(
         floating.get(h).unwrap().status(),
         Err(SkipReason::Solver(StepError::InvalidParameter { name: "radiation.scales" }))
+    );
+}
+
+#[test]
+fn insert_computes_the_radiation_of_the_hull_and_the_body_heaves_at_its_period() {
+    // The flat box of the tests above, radiation from its hull by default: its free heave
+    // period in rapier is natural_radiation's, longer than the bare mass's.
+    use hull_core::nalgebra::{Matrix3, Point3, Vector3};
+    use hull_core::potential_flow::natural_radiation;
+    let (mut world, body, mut floating, h) = released_box();
+    let fb = floating.get(h).unwrap();
+    assert_eq!(fb.radiation_error(), None);
+    let coefficients = fb.radiation.expect("the box floats upright: it has coefficients");
+    assert!(coefficients.added_mass()[(1, 1)] > 100.0, "{coefficients:?}");
+    // The prediction from the same solve in f64.
+    let mesh = fb.parts()[0].mesh();
+    let hull64 =
+        hull_core::OwnedHull::new(mesh.vertices().iter().map(|p| p.cast()).collect(), mesh.triangles().to_vec())
+            .unwrap();
+    let inertia = Matrix3::from_diagonal(&Vector3::<f64>::new(
+        1000.0 * (0.25 + 4.0) / 12.0,
+        1000.0 * 8.0 / 12.0,
+        1000.0 * (4.0 + 0.25) / 12.0,
+    ));
+    let expected =
+        natural_radiation(&[hull64.as_hull()], 1000.0, &Point3::origin(), &inertia, &Fluid::fresh_water()).unwrap();
+    let mut y = Vec::new();
+    for _ in 0..(8.0 * expected.periods[0] as f32 * HZ) as usize {
+        floating.update_world(&mut world, &FlatWater::new(0.0));
+        world.step();
+        y.push(world.bodies[body].translation().y);
+    }
+    let (period, zeta) = period_and_damping(&y);
+    let bare = 2.0 * std::f32::consts::PI * (1000.0f32 / 39240.0).sqrt();
+    assert!((period / expected.periods[0] as f32 - 1.0).abs() < 0.01, "period {period} s vs {}", expected.periods[0]);
+    assert!(period > 1.2 * bare, "period {period} s, bare mass {bare} s");
+    assert!((zeta / expected.damping_ratios[0] as f32 - 1.0).abs() < 0.1, "ζ {zeta} vs {}", expected.damping_ratios[0]);
+}
+
+#[test]
+fn the_automatic_radiation_can_be_skipped_redone_and_says_why_it_is_missing() {
+    let mut world = PhysicsWorld::default();
+    let (body, _) = world.insert(RigidBodyBuilder::dynamic(), ColliderBuilder::cuboid(1.0, 0.25, 1.0).density(500.0));
+    let mut floating = FloatingBodySet::new();
+    floating.auto_radiation = false;
+    let h = floating.insert(&world.bodies, &world.colliders, body, HullSource::Colliders).unwrap();
+    assert!(floating.get(h).unwrap().radiation.is_none());
+    assert_eq!(floating.get(h).unwrap().radiation_error(), None);
+    // Redone on request, with the mass it has now: heavier, deeper, more added mass.
+    floating.compute_radiation(h, &world.bodies).unwrap();
+    let light = floating.get(h).unwrap().radiation.unwrap().added_mass()[(1, 1)];
+    world.bodies[body].set_additional_mass(500.0, true);
+    world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
+    floating.compute_radiation(h, &world.bodies).unwrap();
+    let heavy = floating.get(h).unwrap().radiation.unwrap().added_mass()[(1, 1)];
+    assert!(heavy != light, "{light} then {heavy}");
+    // A body too heavy to float gets none, and says why.
+    let (sinker, _) = world.insert(RigidBodyBuilder::dynamic(), ColliderBuilder::cuboid(0.5, 0.5, 0.5).density(3000.0));
+    let mut floating = FloatingBodySet::new();
+    let h = floating.insert(&world.bodies, &world.colliders, sinker, HullSource::Colliders).unwrap();
+    assert!(floating.get(h).unwrap().radiation.is_none());
+    assert_eq!(
+        floating.get(h).unwrap().radiation_error(),
+        Some(hull_core::potential_flow::PotentialFlowError::DoesNotFloat)
     );
 }

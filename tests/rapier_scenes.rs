@@ -138,7 +138,7 @@ fn free_heave_period_matches_the_spring_of_the_waterplane() {
         assert!((r - expected_ratio).abs() < 0.03, "decay per period {r} vs {expected_ratio}: {damped_peaks:?}");
     }
     let (_, full) = heave(HydrodynamicParams::default());
-    assert!(full.last().unwrap() < &(0.5 * full[0]), "Kerner's drag terms damp heave too: {full:?}");
+    assert!(full.last().unwrap() < &(0.5 * full[0]), "the defaults (radiation, drag) damp heave too: {full:?}");
 }
 
 fn wigley_boat(
@@ -149,7 +149,14 @@ fn wigley_boat(
     let hull = shapes::wigley(10.0f32, 1.6, 0.6, 0.6, 30, 8).unwrap();
     let mass = 1025.0 * 4.0 / 9.0 * 10.0 * 1.6 * 0.6;
     let points: Vec<Vector> = hull.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-    let collider = ColliderBuilder::convex_hull(&points).unwrap().mass(mass);
+    // Mass properties given, symmetric about the centre plane (the convex hull's, computed in
+    // f32, put the centre of mass 3 mm to one side: enough for the thrust to yaw the boat).
+    let inertia = Vector::new(1.6 * 1.6 + 1.2 * 1.2, 10.0 * 10.0 + 1.6 * 1.6, 10.0 * 10.0 + 1.2 * 1.2) * (mass / 12.0);
+    let collider = ColliderBuilder::convex_hull(&points).unwrap().mass_properties(MassProperties::new(
+        Vector::ZERO,
+        mass,
+        inertia,
+    ));
     let (body, _) = world.insert(RigidBodyBuilder::dynamic().translation(at), collider);
     // A keel weight lowers the centre of mass for stability, as ballast does.
     world.bodies[body].set_additional_mass_properties(

@@ -196,9 +196,10 @@ pub struct HydrodynamicParams<T: nalgebra::Scalar> {
     pub damping: Option<Damping<T>>,
     /// Skin friction; default ν = 1.05e-6 m²/s, k = 0, Rn ≥ 1e3.
     pub viscous: Option<ViscousResistance<T>>,
-    /// Kerner's defaults: `C_PD1 = C_PD2 = 100 N/m²`, `f_P = 0.5`, `v_r = 1 m/s`.
+    /// Default `C_PD1 = 0` (Kerner's 100 N/m² stood in for the wave damping that radiation
+    /// models), `C_PD2 = 100 N/m²`, `f_P = 0.5`, `v_r = 1 m/s`.
     pub pressure_drag: Option<PressureDrag<T>>,
-    /// Kerner's defaults: `C_SD1 = C_SD2 = 100 N/m²`, `f_S = 0.5`, `v_r = 1 m/s`.
+    /// Default `C_SD1 = 0` (as pressure drag's), `C_SD2 = 100 N/m²`, `f_S = 0.5`, `v_r = 1 m/s`.
     pub suction: Option<Suction<T>>,
     /// Default `Γ_max = 60 m/s²`, `p = 2`, `τ_stop = 0.05 s`.
     pub slamming: Option<Slamming<T>>,
@@ -219,14 +220,17 @@ impl<T: Real> Default for HydrodynamicParams<T> {
                 form_factor: T::zero(),
                 min_reynolds: T::lit(1e3),
             }),
+            // The linear parts are zero: at the low speeds where they dominate, they stood
+            // in for the wave damping that radiation now models (a double count otherwise:
+            // tests/radiation.rs, the Python potential-flow tests).
             pressure_drag: Some(PressureDrag {
-                linear: T::lit(100.0),
+                linear: T::zero(),
                 quadratic: T::lit(100.0),
                 falloff: T::lit(0.5),
                 reference_speed: T::one(),
             }),
             suction: Some(Suction {
-                linear: T::lit(100.0),
+                linear: T::zero(),
                 quadratic: T::lit(100.0),
                 falloff: T::lit(0.5),
                 reference_speed: T::one(),

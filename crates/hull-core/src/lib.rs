@@ -64,6 +64,8 @@ pub mod hydrostatics;
 mod lanes;
 mod pass;
 pub mod pieces;
+#[cfg(feature = "alloc")]
+pub mod potential_flow;
 pub mod radiation;
 mod real;
 #[cfg(feature = "alloc")]

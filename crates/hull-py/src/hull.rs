@@ -52,6 +52,25 @@ impl PyHull {
     }
 
     /// A hull from a `trimesh.Trimesh` (its `vertices` and `faces`).
+    /// The Wigley hull `η = (1 − (2x/L)²)(1 − (y/T)²)` (half-breadth `B/2 · η` below the
+    /// waterline, vertical sides above it up to `freeboard`, a flat deck), `length` along x,
+    /// `beam` along z, `draft` and `freeboard` in m, the design waterline at `y = 0`, with
+    /// `nx` × `ny` panels per side below the waterline.
+    #[staticmethod]
+    #[pyo3(signature = (length, beam, draft, freeboard, nx = 20, ny = 8))]
+    fn wigley(length: f64, beam: f64, draft: f64, freeboard: f64, nx: u32, ny: u32) -> PyResult<Self> {
+        for (value, name) in [(length, "length"), (beam, "beam"), (draft, "draft"), (freeboard, "freeboard")] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(argument(format!("{name}: expected a positive length in m, got {value}")));
+            }
+        }
+        if !(2..=512).contains(&nx) || !(2..=512).contains(&ny) {
+            return Err(argument(format!("nx, ny: expected 2 to 512 panels, got {nx} and {ny}")));
+        }
+        let inner = hull_core::shapes::wigley(length, beam, draft, freeboard, nx, ny).map_err(mesh)?;
+        Self::from_parts(inner.vertices().to_vec(), inner.triangles().to_vec())
+    }
+
     #[staticmethod]
     fn from_trimesh(mesh: &Bound<'_, PyAny>) -> PyResult<Self> {
         let vertices =

@@ -35,6 +35,7 @@ fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<solver::Forces>()?;
     m.add_class::<solver::Solver>()?;
     m.add_function(wrap_pyfunction!(solver::compute, m)?)?;
+    m.add_function(wrap_pyfunction!(solver::natural_radiation, m)?)?;
     m.add_class::<world::World>()?;
     m.add_class::<world::Body>()?;
     m.add_class::<world::RunResult>()?;

@@ -9,7 +9,7 @@ use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyDictMethods};
 
-use crate::arrays::{scalar, to_numpy, vec3, vectors};
+use crate::arrays::{floats, scalar, to_numpy, vec3, vectors};
 use crate::errors::{argument, step};
 use crate::hull::PyHull;
 use crate::water::{Water, water_of};
@@ -555,4 +555,45 @@ pub fn compute(
         None,
         None,
     )
+}
+
+/// hull's own boundary-element solution (Rust, `hull_core::potential_flow`): the radiation
+/// coefficients of `hull` floating upright at rest in still `water` with `mass` (kg) at
+/// `center_of_mass` and `inertia` (3 × 3, kg m², about the centre of mass; body frame), each
+/// column at the natural frequency of its degree of freedom (zero for surge, sway and yaw).
+/// Returns a dict of NumPy arrays: `added_mass` and `damping` (6, 6), `frequencies` (6,),
+/// `periods`, `damping_ratios` and `stiffness` (3,: heave, roll, pitch), `rest_height`.
+/// `hull.natural_radiation` wraps it.
+#[pyfunction]
+#[pyo3(signature = (hull, mass, center_of_mass, inertia, water))]
+pub fn natural_radiation<'py>(
+    py: Python<'py>,
+    hull: PyRef<'_, PyHull>,
+    mass: f64,
+    center_of_mass: &Bound<'_, PyAny>,
+    inertia: &Bound<'_, PyAny>,
+    water: &Bound<'_, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use hull_core::nalgebra::{Matrix3, Matrix6};
+    let com = Point3::from(vec3(center_of_mass, "center_of_mass")?);
+    let (data, shape) = floats(inertia, "inertia")?;
+    if shape != [3, 3] || data.iter().any(|x| !x.is_finite()) {
+        return Err(argument(format!("inertia: expected a finite (3, 3) array, got shape {shape:?}")));
+    }
+    let inertia = Matrix3::from_row_slice(&data);
+    let fluid = fluid(water_of(water)?);
+    let view = hull.inner.as_hull();
+    let r = py
+        .detach(|| hull_core::potential_flow::natural_radiation(&[view], mass, &com, &inertia, &fluid))
+        .map_err(|e| argument(format!("natural_radiation: {e}")))?;
+    let out = PyDict::new(py);
+    let matrix = |m: &Matrix6<f64>| -> Vec<f64> { (0..36).map(|k| m[(k / 6, k % 6)]).collect() };
+    out.set_item("added_mass", to_numpy(py, &matrix(r.coefficients.added_mass())).reshape(&[6usize, 6][..])?)?;
+    out.set_item("damping", to_numpy(py, &matrix(r.coefficients.damping())).reshape(&[6usize, 6][..])?)?;
+    out.set_item("frequencies", to_numpy(py, &r.frequencies))?;
+    out.set_item("periods", to_numpy(py, &r.periods))?;
+    out.set_item("damping_ratios", to_numpy(py, &r.damping_ratios))?;
+    out.set_item("stiffness", to_numpy(py, &r.stiffness))?;
+    out.set_item("rest_height", r.rest_height)?;
+    Ok(out)
 }

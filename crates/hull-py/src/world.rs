@@ -166,8 +166,11 @@ impl World {
     /// centre of mass, rows and columns `x, y, z, rx, ry, rz`; kg, kg·m, kg·m² and N·s/m,
     /// N·s, N·m·s), are the body's radiation coefficients (`hull.radiation_from_capytaine`
     /// computes them); either alone means zeros for the other. They act while the
-    /// parameters' `radiation` term is on (by default).
-    #[pyo3(signature = (hull, mass, *, center_of_mass = None, inertia = None, position = None, rotation = None, linear_damping = 0.0, angular_damping = 0.0, params = None, added_mass = None, radiation_damping = None))]
+    /// parameters' `radiation` term is on (by default). Without them the body gets hull's own
+    /// (`hull.natural_radiation`, computed here: a boundary-element solve, about a second for
+    /// 600 triangles under water, shared by the bodies of one hull and loading); with
+    /// `radiation=False`, none.
+    #[pyo3(signature = (hull, mass, *, center_of_mass = None, inertia = None, position = None, rotation = None, linear_damping = 0.0, angular_damping = 0.0, params = None, added_mass = None, radiation_damping = None, radiation = true))]
     #[allow(clippy::too_many_arguments)]
     fn add_body(
         slf: &Bound<'_, Self>,
@@ -182,6 +185,7 @@ impl World {
         params: Option<&Bound<'_, PyAny>>,
         added_mass: Option<&Bound<'_, PyAny>>,
         radiation_damping: Option<&Bound<'_, PyAny>>,
+        radiation: bool,
     ) -> PyResult<Body> {
         let mass = scalar(mass, "mass")?;
         if mass <= 0.0 {
@@ -226,7 +230,7 @@ impl World {
         };
         let (linear_damping, angular_damping) =
             (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
-        let radiation = radiation_coefficients(added_mass, radiation_damping)?;
+        let given = radiation_coefficients(added_mass, radiation_damping)?;
 
         // Before anything is inserted: a mesh that is invalid in f32 then leaves no body behind.
         let mesh32 = hull.single_precision()?;
@@ -251,12 +255,19 @@ impl World {
             world.colliders.insert_with_parent(collider.density(0.0), body, &mut world.bodies);
         }
         let World { world, floating, .. } = &mut *this;
-        let handle = floating
-            .insert(&world.bodies, &world.colliders, body, HullSource::Shared(mesh32))
-            .map_err(|e| argument(e.to_string()))?;
+        // Rapier folds the additional mass properties in at the next step; the radiation solve
+        // below needs them now.
+        world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
+        // hull's own coefficients only when none are given and they are wanted.
+        floating.auto_radiation = radiation && given.is_none();
+        let inserted = floating.insert(&world.bodies, &world.colliders, body, HullSource::Shared(mesh32));
+        floating.auto_radiation = true;
+        let handle = inserted.map_err(|e| argument(e.to_string()))?;
         let fb = floating.get_mut(handle).expect("just inserted");
         fb.params = params.as_ref().map(params32);
-        fb.radiation = radiation;
+        if given.is_some() {
+            fb.radiation = given;
+        }
         // Python reads the pieces (`Body.forces`, the recordings): kept unless switched off.
         fb.keep_pieces = true;
         this.entries.push(Entry { body, floating: handle });
@@ -507,6 +518,25 @@ impl Body {
         })
     }
 
+    /// The body's radiation coefficients, `(added_mass, radiation_damping)`, each (6, 6)
+    /// (body frame, about the centre of mass), or None when it has none.
+    #[getter]
+    fn radiation<'py>(&self, py: Python<'py>) -> PyResult<Option<MatrixPair<'py>>> {
+        let coefficients = self.with(py, |w, e| Ok(w.floating.get(e.floating).and_then(|b| b.radiation)))?;
+        let Some(c) = coefficients else { return Ok(None) };
+        let matrix = |m: &Matrix6<f32>| -> Vec<f64> { (0..36).map(|k| m[(k / 6, k % 6)] as f64).collect() };
+        let a = to_numpy(py, &matrix(c.added_mass())).reshape(&[6usize, 6][..])?;
+        let b = to_numpy(py, &matrix(c.damping())).reshape(&[6usize, 6][..])?;
+        Ok(Some((a, b)))
+    }
+
+    /// Why the body got no radiation coefficients of hull's own (it does not float upright,
+    /// is unstable at rest, has too many triangles under water...), or None.
+    #[getter]
+    fn radiation_error(&self, py: Python<'_>) -> PyResult<Option<String>> {
+        self.with(py, |w, e| Ok(w.floating.get(e.floating).and_then(|b| b.radiation_error()).map(|e| e.to_string())))
+    }
+
     /// Mass, kg.
     #[getter]
     fn mass(&self, py: Python<'_>) -> PyResult<f64> {
@@ -600,6 +630,9 @@ impl Body {
         })
     }
 }
+
+/// An added-mass and a damping array.
+type MatrixPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
 
 /// A `(6, 6)` array argument, or zeros when absent.
 fn matrix6(value: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Matrix6<f32>>> {

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use hull_core::hydrodynamics::damping_wrench;
 use hull_core::nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use hull_core::potential_flow::{PotentialFlowError, natural_radiation};
 use hull_core::radiation::RadiationCoefficients;
 use hull_core::water::WaterSurface;
 use hull_core::{
@@ -130,12 +131,16 @@ pub struct FloatingBody {
     /// step (BENCHMARKS.md).
     pub keep_pieces: bool,
     /// The body's added mass and wave damping (body frame, about the centre of mass), or
-    /// `None` for none. When set, and the radiation term is on in the parameters (it is by
-    /// default), every force the set applies is folded through `M (M + A)⁻¹` and the damping
-    /// `−B (v_rel, ω)` added (see [`hull_core::radiation`]); the difference it makes is the
-    /// breakdown's [`ForceKind::Radiation`]. Python's `hull.radiation_from_capytaine`
-    /// computes them for a hull.
+    /// `None` for none. [`FloatingBodySet::insert`] computes them from the hulls by default
+    /// ([`hull_core::potential_flow::natural_radiation`], at the natural frequencies of the
+    /// body floating upright at rest; see [`FloatingBodySet::auto_radiation`]); set your own
+    /// (from a BEM tool, or Python's `hull.radiation_from_capytaine`) to replace them. While
+    /// the radiation term is on in the parameters (it is by default), every force the set
+    /// applies is folded through `M (M + A)⁻¹` and the damping `−B (v_rel, ω)` added (see
+    /// [`hull_core::radiation`]); the difference it makes is the breakdown's
+    /// [`ForceKind::Radiation`].
     pub radiation: Option<RadiationCoefficients<f32>>,
+    radiation_error: Option<PotentialFlowError>,
     applied: Wrench<f32>,
     forces: BodyForces,
     status: Result<(), SkipReason>,
@@ -161,6 +166,13 @@ impl FloatingBody {
     /// `Ok` if the last update applied forces, or why it skipped this body.
     pub fn status(&self) -> Result<(), SkipReason> {
         self.status
+    }
+
+    /// Why [`FloatingBodySet::insert`] gave this body no radiation coefficients (it does not
+    /// float upright, is unstable at rest, has more than [`RADIATION_PANEL_LIMIT`] triangles
+    /// under water...), or `None` when it did or was not asked to.
+    pub fn radiation_error(&self) -> Option<PotentialFlowError> {
+        self.radiation_error
     }
 
     /// The centre of mass at the last update, world, m.
@@ -348,7 +360,39 @@ pub struct FloatingBodySet {
     /// the `parallel` feature; on by default there). The results are the same either way.
     #[cfg(feature = "parallel")]
     pub parallel: bool,
+    /// Whether [`FloatingBodySet::insert`] computes each body's radiation coefficients from
+    /// its hulls (on by default): a boundary-element solve of the body at rest, about 0.2 s
+    /// per frequency for 600 triangles under water and a few frequencies, once per hull
+    /// model and loading (bodies of the same meshes and mass properties share one solve, in
+    /// this process).
+    /// Switch it off to insert without that cost, and give [`FloatingBody::radiation`]
+    /// yourself, or none.
+    pub auto_radiation: bool,
     time: f32,
+}
+
+/// At most this many submerged triangles for [`FloatingBodySet::insert`]'s radiation solve
+/// (its cost grows as the cube: about 1 s per frequency at 1 000); above it the body gets
+/// none and [`FloatingBody::radiation_error`] says so. Call
+/// [`hull_core::potential_flow::natural_radiation`] yourself for larger meshes (offline).
+pub const RADIATION_PANEL_LIMIT: usize = 1200;
+
+/// The radiation solves of this process, for the bodies inserted after with the same meshes,
+/// mass properties and water (by value: the same inputs give the same bits, so the cache
+/// changes no result). The oldest goes past [`RADIATION_CACHE_SIZE`].
+static RADIATION_CACHE: std::sync::Mutex<Vec<CachedRadiation>> = std::sync::Mutex::new(Vec::new());
+
+/// How many solves [`RADIATION_CACHE`] keeps.
+const RADIATION_CACHE_SIZE: usize = 32;
+
+/// One radiation solve, kept for the bodies inserted after with the same meshes and mass
+/// properties.
+#[derive(Clone, Debug)]
+struct CachedRadiation {
+    meshes: Vec<Arc<OwnedHull<f32>>>,
+    mass_properties: [u32; 10],
+    fluid: [u32; 2],
+    result: Result<RadiationCoefficients<f32>, PotentialFlowError>,
 }
 
 impl Default for FloatingBodySet {
@@ -367,6 +411,7 @@ impl FloatingBodySet {
             params: HydrodynamicParams::default(),
             #[cfg(feature = "parallel")]
             parallel: true,
+            auto_radiation: true,
             time: 0.0,
         }
     }
@@ -397,6 +442,14 @@ impl FloatingBodySet {
         if meshes.is_empty() {
             return Err(HullRapierError::Mesh(hull_core::MeshError::Empty));
         }
+        let (radiation, radiation_error) = if self.auto_radiation {
+            match self.radiation_for(rb, &meshes) {
+                Ok(r) => (Some(r), None),
+                Err(e) => (None, Some(e)),
+            }
+        } else {
+            (None, None)
+        };
         let parts: Vec<HullPart> = meshes.into_iter().map(HullPart::new).collect();
         let hull_area = parts.iter().map(|p| p.mesh.properties().area).sum();
         let com = convert::point(rb.center_of_mass());
@@ -409,12 +462,68 @@ impl FloatingBodySet {
             rudders: Vec::new(),
             params: None,
             keep_pieces: false,
-            radiation: None,
+            radiation,
+            radiation_error,
             applied: Wrench::zero(),
             forces: BodyForces::zero(com, hull_area),
             status: Ok(()),
         }));
         Ok(handle)
+    }
+
+    /// Recomputes `handle`'s radiation coefficients from its hulls and its rigid body's mass
+    /// properties now (after a change of loading, say), as [`FloatingBodySet::insert`] does.
+    pub fn compute_radiation(
+        &mut self,
+        handle: FloatingBodyHandle,
+        bodies: &RigidBodySet,
+    ) -> Result<(), PotentialFlowError> {
+        let Some(fb) = self.get(handle) else { return Err(PotentialFlowError::NoSubmergedPanels) };
+        let Some(rb) = bodies.get(fb.body) else { return Err(PotentialFlowError::NoSubmergedPanels) };
+        let meshes: Vec<Arc<OwnedHull<f32>>> = fb.parts.iter().map(|p| p.mesh.clone()).collect();
+        let result = self.radiation_for(rb, &meshes);
+        let fb = self.get_mut(handle).expect("looked up above");
+        fb.radiation = result.ok();
+        fb.radiation_error = result.err();
+        result.map(|_| ())
+    }
+
+    /// The radiation coefficients of a body of `meshes` with `rb`'s mass properties, from the
+    /// cache or solved (and cached).
+    fn radiation_for(
+        &self,
+        rb: &RigidBody,
+        meshes: &[Arc<OwnedHull<f32>>],
+    ) -> Result<RadiationCoefficients<f32>, PotentialFlowError> {
+        let props = rb.mass_properties().local_mprops;
+        let (com, principal) = (convert::vector(props.local_com), convert::vector(props.principal_inertia()));
+        let q = props.principal_inertia_local_frame;
+        let mass_properties =
+            [rb.mass(), com.x, com.y, com.z, principal.x, principal.y, principal.z, q.x, q.y, q.z].map(f32::to_bits);
+        let fluid = [self.fluid.density.to_bits(), self.fluid.gravity.to_bits()];
+        let same = |c: &CachedRadiation| {
+            c.mass_properties == mass_properties
+                && c.fluid == fluid
+                && c.meshes.len() == meshes.len()
+                && c.meshes
+                    .iter()
+                    .zip(meshes)
+                    .all(|(a, b)| Arc::ptr_eq(a, b) || (a.vertices() == b.vertices() && a.triangles() == b.triangles()))
+        };
+        // A poisoned lock only means a panic elsewhere while it was held: the entries are
+        // whole (each is pushed at once), so keep using them.
+        let cache = RADIATION_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(cached) = cache.iter().find(|c| same(c)) {
+            return cached.result;
+        }
+        drop(cache);
+        let result = solve_radiation(rb, meshes, &self.fluid);
+        let mut cache = RADIATION_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        if cache.len() >= RADIATION_CACHE_SIZE {
+            cache.remove(0);
+        }
+        cache.push(CachedRadiation { meshes: meshes.to_vec(), mass_properties, fluid, result });
+        result
     }
 
     /// Unregisters a body and takes the controller's last force off it.
@@ -530,6 +639,40 @@ impl FloatingBodySet {
     pub fn update_world<W: WaterSurface<f32> + Sync + ?Sized>(&mut self, world: &mut PhysicsWorld, water: &W) {
         self.update(&mut world.bodies, water, &world.integration_parameters);
     }
+}
+
+/// [`natural_radiation`] for a rigid body of `meshes` (f32, turned to f64), within
+/// [`RADIATION_PANEL_LIMIT`].
+fn solve_radiation(
+    rb: &RigidBody,
+    meshes: &[Arc<OwnedHull<f32>>],
+    fluid: &Fluid<f32>,
+) -> Result<RadiationCoefficients<f32>, PotentialFlowError> {
+    let hulls: Vec<OwnedHull<f64>> = meshes
+        .iter()
+        .map(|m| {
+            let vertices = m.vertices().iter().map(|p| p.cast::<f64>()).collect();
+            OwnedHull::new(vertices, m.triangles().to_vec())
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|_| PotentialFlowError::NoSubmergedPanels)?;
+    // Each triangle gives at most two pieces under water; most boats have about half their
+    // triangles there. A bound on the pieces, checked before the cubic solve.
+    let triangles: usize = hulls.iter().map(|h| h.triangles().len()).sum();
+    if triangles > 2 * RADIATION_PANEL_LIMIT {
+        return Err(PotentialFlowError::TooManyPanels { count: triangles, limit: 2 * RADIATION_PANEL_LIMIT });
+    }
+    let props = rb.mass_properties().local_mprops;
+    let frame = UnitQuaternion::new_unchecked(Quaternion::from(props.principal_inertia_local_frame)).cast::<f64>();
+    let axes = frame.to_rotation_matrix().into_inner();
+    let inertia =
+        axes * Matrix3::from_diagonal(&convert::vector(props.principal_inertia()).cast::<f64>()) * axes.transpose();
+    let views: Vec<_> = hulls.iter().map(|h| h.as_hull()).collect();
+    let fluid = Fluid { density: fluid.density as f64, gravity: fluid.gravity as f64 };
+    let com = convert::point(props.local_com).cast::<f64>();
+    let r = natural_radiation(&views, rb.mass() as f64, &com, &inertia, &fluid)?;
+    RadiationCoefficients::new(r.coefficients.added_mass().cast(), r.coefficients.damping().cast())
+        .map_err(|_| PotentialFlowError::Singular)
 }
 
 /// The body's inertia tensor about its centre of mass, world frame, at `rotation`, kg·m².

@@ -17,6 +17,7 @@ from typing import Any, Optional, Sequence, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._hull import natural_radiation as _natural_radiation
 from ._hull import (
     FORCE_KINDS,
     AiryWaves,
@@ -43,6 +44,7 @@ from ._hull import (
 
 __all__ = [
     "RadiationCoefficients",
+    "natural_radiation",
     "radiation_from_capytaine",
     "FORCE_KINDS",
     "AiryWaves",
@@ -292,13 +294,64 @@ class RadiationCoefficients:
     frequencies: dict[str, float]
     """The frequency (rad/s) each column was evaluated at, by degree of freedom
     (``"x"``, ``"y"``, ... ``"rz"``): the natural frequency where there is a restoring
-    stiffness, else the heave one."""
+    stiffness, else zero (surge, sway and yaw: slow motions, no wave damping)."""
     periods: dict[str, float]
     """The natural periods, s, of the degrees of freedom with a restoring stiffness, from
     ``2 pi sqrt((M + A(w)) / C)`` solved for ``w``, each alone."""
     damping_ratios: dict[str, float]
     """``B / (2 sqrt(C (M + A)))`` at those periods; the logarithmic decrement is about
     ``2 pi`` times it."""
+
+
+def natural_radiation(
+    hull: Hull,
+    mass: float,
+    center_of_mass: Optional[Vec3] = None,
+    inertia: Optional[npt.ArrayLike] = None,
+    water: Optional[FlatWater] = None,
+) -> RadiationCoefficients:
+    """hull's own added mass and radiation damping of ``hull`` floating upright at rest with
+    ``mass`` (kg) at ``center_of_mass`` (body frame; default the centroid) and ``inertia``
+    (3 x 3 about the centre of mass, body frame; default the uniformly filled hull's) in deep
+    still ``water``: a boundary-element solution of linear potential flow in Rust (the
+    deep-water free-surface Green function), each column at the natural frequency of its
+    degree of freedom (zero for surge, sway and yaw), as ``World.add_body`` computes by
+    default. :func:`radiation_from_capytaine` is the independent check."""
+    hull, mass, com, inertia_b, water = _radiation_inputs(hull, mass, center_of_mass, inertia, water)
+    r = _natural_radiation(hull, mass, com, inertia_b, water)
+    names = ("x", "y", "z", "rx", "ry", "rz")
+    restoring = ("y", "rx", "rz")
+    return RadiationCoefficients(
+        added_mass=r["added_mass"],
+        damping=r["damping"],
+        frequencies={n: float(w) for n, w in zip(names, r["frequencies"])},
+        periods={n: float(t) for n, t in zip(restoring, r["periods"])},
+        damping_ratios={n: float(z) for n, z in zip(restoring, r["damping_ratios"])},
+    )
+
+
+def _radiation_inputs(
+    hull: Any, mass: Any, center_of_mass: Optional[Vec3], inertia: Optional[npt.ArrayLike], water: Optional[FlatWater]
+) -> tuple[Hull, float, npt.NDArray[np.float64], npt.NDArray[np.float64], FlatWater]:
+    """The radiation helpers' arguments checked, with their defaults."""
+    hull = _check_hull(hull)
+    mass = _positive(mass, "mass")
+    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
+    water = FlatWater() if water is None else water
+    if not isinstance(water, FlatWater):
+        raise ArgumentError("water: radiation coefficients are for still water; give a hull.FlatWater")
+    return hull, mass, com, _inertia_about(hull, mass, com, inertia), water
+
+
+def _inertia_about(hull: Hull, mass: float, com: npt.NDArray[np.float64], inertia: Optional[npt.ArrayLike]) -> npt.NDArray[np.float64]:
+    """``inertia`` as a (3, 3) array, or the uniformly filled hull's about ``com``."""
+    if inertia is not None:
+        i = np.asarray(inertia, dtype=np.float64)
+        if i.shape != (3, 3):
+            raise ArgumentError(f"inertia: expected shape (3, 3), got {i.shape}")
+        return i
+    d = com - hull.centroid
+    return np.asarray(hull.inertia(mass), dtype=np.float64) + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
 
 
 def _nearest_semidefinite(m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -326,38 +379,35 @@ def radiation_from_capytaine(
 
     The coefficients depend on the frequency; each column is taken at the natural frequency of
     its degree of freedom (found by fixed-point iteration on ``w = sqrt(C / (M + A(w)))``),
-    and the columns of surge, sway and yaw, which have no stiffness, at the heave one. The
-    matrices are made symmetric positive semi-definite (the nearest such matrix). Runs a BEM solve per frequency: seconds to minutes, once per
-    hull and loading, not per step.
+    and the columns of surge, sway and yaw, which have no stiffness, at zero frequency (the
+    rigid-lid added mass of manoeuvring theory, and no damping). The matrices are made
+    symmetric positive semi-definite (the nearest such matrix). Runs a BEM solve per
+    frequency: seconds to minutes, once per hull and loading, not per step.
     """
     try:
         import capytaine as cpt
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("radiation_from_capytaine needs capytaine: pip install capytaine") from e
-    hull = _check_hull(hull)
-    mass = _positive(mass, "mass")
-    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
-    water = FlatWater() if water is None else water
-    if not isinstance(water, FlatWater):
-        raise ArgumentError("water: capytaine's coefficients are for still water; give a hull.FlatWater")
-    inertia_b = hull.inertia(mass) if inertia is None else np.asarray(inertia, dtype=np.float64)
-    if inertia is None:
-        d = com - hull.centroid
-        inertia_b = inertia_b + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
-    if inertia_b.shape != (3, 3):
-        raise ArgumentError(f"inertia: expected shape (3, 3), got {inertia_b.shape}")
+    hull, mass, com, inertia_b, water = _radiation_inputs(hull, mass, center_of_mass, inertia, water)
     rest = equilibrium(hull, mass, com, water)
-    if abs(rest.heel) > 1e-6 or abs(rest.trim) > 1e-6:
-        raise ArgumentError("hull: it does not float upright (heel and trim 0); capytaine's coefficients here are for the upright hull")
-    # The hull at rest: world = body + position; the water surface at y = level.
-    points = hull.vertices + rest.position - np.array([0.0, water.level, 0.0])
-    cog = com + rest.position - np.array([0.0, water.level, 0.0])
+    if abs(rest.heel) > 5.0 or abs(rest.trim) > 5.0:
+        raise ArgumentError(
+            f"hull: it floats at {rest.heel:.1f} deg of heel and {rest.trim:.1f} deg of trim; "
+            "the coefficients are for a body at rest near upright (move the centre of mass over the centre of buoyancy)"
+        )
+    # The hull at rest (its small heel and trim included): world = R body + position, the
+    # water surface at y = level.
+    turn_rest = np.array([_rotate(rest.rotation, e) for e in np.eye(3)]).T
+    level = np.array([0.0, water.level, 0.0])
+    points = hull.vertices @ turn_rest.T + rest.position - level
+    cog = turn_rest @ com + rest.position - level
     mesh = cpt.Mesh(vertices=points @ _TO_CAPYTAINE.T, faces=hull.triangles)
     cog_c = _TO_CAPYTAINE @ cog
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=cog_c), center_of_mass=cog_c)
     body = body.immersed_part()
     rho, g = water.density, water.gravity
-    turn = np.kron(np.eye(2), _TO_CAPYTAINE)
+    # Body axes -> capytaine's world axes, for both translations and rotations.
+    turn = np.kron(np.eye(2), _TO_CAPYTAINE @ turn_rest)
     generalised = np.zeros((6, 6))
     generalised[:3, :3] = mass * np.eye(3)
     generalised[3:, 3:] = inertia_b
@@ -397,11 +447,16 @@ def radiation_from_capytaine(
         added_c[:, j], damping_c[:, j] = a[:, j], b[:, j]
         periods[names[j]] = 2.0 * math.pi / omega
         ratios[names[j]] = b[j, j] / (2.0 * math.sqrt(stiffness[j, j] * (m_c[j, j] + a[j, j])))
-    heave = frequencies_c.get(2, next(iter(frequencies_c.values()), 1.0))
-    a, b = solve(heave)
+    # Surge, sway and yaw have no stiffness: their motion is slow (drift, turning), where
+    # radiation damps nothing and the inertia is the rigid-lid added mass A(0).
+    # Their rows and columns of B are zero: damping coupling a slow motion to an oscillating
+    # one acts at the oscillation's frequency only.
+    a, b = solve(0.0)
     for j in (0, 1, 5):
-        frequencies_c[j] = heave
-        added_c[:, j], damping_c[:, j] = a[:, j], b[:, j]
+        frequencies_c[j] = 0.0
+        added_c[:, j] = a[:, j]
+        damping_c[:, j] = 0.0
+        damping_c[j, :] = 0.0
     added = turn.T @ _nearest_semidefinite(added_c) @ turn
     damping = turn.T @ _nearest_semidefinite(damping_c) @ turn
     return RadiationCoefficients(

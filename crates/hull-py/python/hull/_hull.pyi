@@ -28,6 +28,7 @@ __all__ = [
     "World",
     "Wrench",
     "compute",
+    "natural_radiation",
 ]
 
 _Array = npt.NDArray[np.float64]
@@ -60,6 +61,9 @@ class Hull:
     """
 
     def __new__(cls, vertices: _ArrayLike, triangles: _ArrayLike) -> "Hull": ...
+    @staticmethod
+    def wigley(length: float, beam: float, draft: float, freeboard: float, nx: int = 20, ny: int = 8) -> "Hull":
+        """The Wigley hull (parabolic sections and waterlines), design waterline at y = 0."""
     @staticmethod
     def from_trimesh(mesh: Any) -> "Hull":
         """A hull from a ``trimesh.Trimesh`` (its ``vertices`` and ``faces``)."""
@@ -388,6 +392,11 @@ class Solver:
     def reset_history(self) -> None:
         """Forgets the slamming history."""
 
+def natural_radiation(
+    hull: Hull, mass: float, center_of_mass: _ArrayLike, inertia: _ArrayLike, water: _Water
+) -> dict[str, Any]:
+    """hull's boundary-element radiation coefficients (see ``hull.natural_radiation``)."""
+
 def compute(
     hull: Hull,
     water: _Water,
@@ -415,6 +424,12 @@ class Body:
     keep_pieces: bool
     """Whether the steps keep the submerged triangles and waterline (default ``True`` in
     Python); ``False`` gives the same forces, bit for bit, faster, without them."""
+    @property
+    def radiation(self) -> Optional[tuple[_Array, _Array]]:
+        """``(added_mass, radiation_damping)``, each (6, 6), or None."""
+    @property
+    def radiation_error(self) -> Optional[str]:
+        """Why the body got no radiation coefficients of hull's own, or None."""
     @property
     def mass(self) -> float: ...
     @property
@@ -471,10 +486,12 @@ class World:
         params: Optional[Params] = None,
         added_mass: Optional[_ArrayLike] = None,
         radiation_damping: Optional[_ArrayLike] = None,
+        radiation: bool = True,
     ) -> Body:
         """Adds a dynamic body floating on ``hull``; ``added_mass`` and
         ``radiation_damping`` are its (6, 6) radiation coefficients (body frame, about the
-        centre of mass; see ``radiation_from_capytaine``)."""
+        centre of mass); without them hull computes its own (``natural_radiation``), unless
+        ``radiation`` is False."""
     def step(self, n: int = 1) -> None: ...
     def run(
         self,
