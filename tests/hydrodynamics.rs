@@ -675,3 +675,108 @@ fn default_slamming_stops_a_hard_flat_entry_and_spares_a_gentle_one() {
     assert!((0.1..0.6).contains(&hard), "a 3 m/s flat entry loses {hard} of its momentum");
     assert!(gentle < 0.02, "a 0.5 m/s flat entry loses {gentle} of its momentum");
 }
+
+/// A water surface of `W` with a rigid velocity field `u(p) = u₀ + Ω × (p − c)` in place of
+/// its own: the surface (and so the wetted pieces) is every water's, and the relative
+/// velocity of a rigid body in it is rigid too, `vᵢ = (v_G − u(G)) + (ω − Ω) × rᵢ`, so that each
+/// water term's power relative to the water is `F·(v_G − u(G)) + τ·(ω − Ω)`.
+struct RigidFlow<W> {
+    surface: W,
+    center: Point3<f64>,
+    drift: Vector3<f64>,
+    spin: Vector3<f64>,
+}
+
+impl<W: hull_core::water::WaterSurface<f64>> hull_core::water::WaterSurface<f64> for RigidFlow<W> {
+    fn elevation(&self, x: f64, z: f64, t: f64) -> Result<f64, hull_core::WaterError> {
+        self.surface.elevation(x, z, t)
+    }
+    fn velocity(&self, p: &Point3<f64>, _t: f64) -> Vector3<f64> {
+        self.drift + self.spin.cross(&(p - self.center))
+    }
+}
+
+#[test]
+fn no_dissipative_term_injects_energy_on_any_waters_surface_spinning_fast() {
+    use hull_core::water::{AiryWaves, GerstnerWaves, HeightField, SeaState, WaterSurface, WaveComponent};
+    // The surfaces of every water (flat, Airy, steep Gerstner, a JONSWAP sea, a height field
+    // following it), a rotating current, and the body spinning at up to 10 rad/s.
+    let g = 9.81;
+    let components = [
+        WaveComponent::new(0.5, 12.0, 0.3, 0.1, None, g).unwrap(),
+        WaveComponent::new(0.2, 5.0, -0.8, 1.3, None, g).unwrap(),
+    ];
+    let sea = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).with_seed(3).airy::<f64>(16).unwrap();
+    let mut grid = HeightField::allocate(161, 161, [-20.0, -20.0], 0.25, 0.0).unwrap();
+    grid.follow(0.0, 0.0, &sea, 0.0).unwrap();
+    let surfaces: Vec<(&str, Box<dyn WaterSurface<f64>>)> = vec![
+        ("flat", Box::new(FlatWater::new(0.0))),
+        ("airy", Box::new(AiryWaves::new(components, 0.0, None).unwrap())),
+        ("gerstner", Box::new(GerstnerWaves::new(components, 0.0, 0.9).unwrap())),
+        ("sea", Box::new(sea.clone())),
+        ("height field", Box::new(grid)),
+    ];
+    let mut rng = Rng(11);
+    let params = all_on();
+    let mut acted = [false; ForceKind::COUNT];
+    for (water_name, surface) in &surfaces {
+        for (name, hull) in hulls() {
+            let mut scratch = Scratch::new(&hull.as_hull());
+            let radius = hull.vertices().iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+            for _ in 0..12 {
+                let position = rng.pose(Vector3::new(5.0, 0.8 * radius, 5.0));
+                let motion = BodyMotion {
+                    linear_velocity: Vector3::new(rng.range(-8.0, 8.0), rng.range(-3.0, 3.0), rng.range(-8.0, 8.0)),
+                    angular_velocity: Vector3::new(
+                        rng.range(-10.0, 10.0),
+                        rng.range(-10.0, 10.0),
+                        rng.range(-10.0, 10.0),
+                    ),
+                    mass: 1000.0,
+                };
+                let center = Point3::from(position.translation.vector);
+                let water = RigidFlow {
+                    surface: surface.as_ref(),
+                    center,
+                    drift: Vector3::new(rng.range(-2.0, 2.0), 0.0, rng.range(-2.0, 2.0)),
+                    spin: Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)),
+                };
+                let pose = |p: Isometry3<f64>| BodyPose::new(p, Point3::origin());
+                let before = Isometry3::from_parts(
+                    Translation3::from(position.translation.vector + Vector3::new(0.0, 0.1, 0.0)),
+                    position.rotation,
+                );
+                let slow = BodyMotion { linear_velocity: motion.linear_velocity * 0.5, ..motion };
+                let input = StepInput::new(pose(before), &water).dt(DT).motion(slow).params(params);
+                scratch.compute(&hull.as_hull(), &input).unwrap();
+                let input = StepInput::new(pose(position), &water).time(DT).dt(DT).motion(motion).params(params);
+                let out = scratch.compute(&hull.as_hull(), &input).unwrap();
+                let relative = motion.linear_velocity - water.velocity(&center, DT);
+                let b = out.breakdown;
+                let power = |w: &hull_core::Wrench<f64>, v: Vector3<f64>, spin: Vector3<f64>| {
+                    let p = w.force.dot(&v) + w.torque.dot(&spin);
+                    let scale = (w.force.norm() * v.norm() + w.torque.norm() * spin.norm()).max(1e-300);
+                    (p, scale)
+                };
+                let spin_rel = motion.angular_velocity - water.spin;
+                for (kind, w) in b.iter() {
+                    acted[kind.index()] |= w.force.norm() > 0.0;
+                }
+                for kind in [ForceKind::Viscous, ForceKind::PressureDrag, ForceKind::Suction, ForceKind::Slamming] {
+                    let (p, scale) = power(&b[kind], relative, spin_rel);
+                    assert!(p <= 1e-9 * scale, "{water_name}, {name}: {kind} power {p} > 0 (scale {scale})");
+                }
+                // Damping acts on v_G − u(G) and on ω itself; air on the motion through the
+                // still air.
+                let (p, scale) = power(&b[ForceKind::Damping], relative, motion.angular_velocity);
+                assert!(p <= 1e-9 * scale, "{water_name}, {name}: damping power {p} > 0");
+                let (p, scale) = power(&b[ForceKind::Air], motion.linear_velocity, motion.angular_velocity);
+                assert!(p <= 1e-9 * scale, "{water_name}, {name}: air power {p} > 0");
+            }
+        }
+    }
+    // Every dissipative kind acted somewhere (radiation is the adapter's, not hull-core's).
+    for kind in ForceKind::ALL.into_iter().filter(|k| ![ForceKind::Hydrostatic, ForceKind::Radiation].contains(k)) {
+        assert!(acted[kind.index()], "{kind} never acted");
+    }
+}
