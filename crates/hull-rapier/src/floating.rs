@@ -169,8 +169,8 @@ impl FloatingBody {
     }
 
     /// Why [`FloatingBodySet::insert`] gave this body no radiation coefficients (it does not
-    /// float upright, is unstable at rest, has more than [`RADIATION_PANEL_LIMIT`] triangles
-    /// under water...), or `None` when it did or was not asked to.
+    /// float upright, is unstable at rest, has more than [`RADIATION_TRIANGLE_LIMIT`]
+    /// triangles...), or `None` when it did or was not asked to.
     pub fn radiation_error(&self) -> Option<PotentialFlowError> {
         self.radiation_error
     }
@@ -268,9 +268,14 @@ impl FloatingBody {
             out.wetted_area += forces.wetted_area;
             out.waterline_length += forces.waterline_length;
         }
+        // Damping and radiation act on the velocity relative to the water at G: one query.
+        let relative = if params.damping.is_some() || (params.radiation.is_some() && self.radiation.is_some()) {
+            linear_velocity - water.velocity(&com_ws, time)
+        } else {
+            Vector3::zeros()
+        };
         if let Some(damping) = &params.damping {
             let ratio = (out.wetted_area / self.hull_area).min(1.0);
-            let relative = linear_velocity - water.velocity(&com_ws, time);
             out.breakdown[ForceKind::Damping] = damping_wrench(damping, ratio, relative, angular_velocity);
         }
         for thruster in &self.thrusters {
@@ -289,13 +294,12 @@ impl FloatingBody {
         if let (Some(scales), Some(coefficients)) = (&params.radiation, &self.radiation) {
             let other = Wrench { force: out.force, torque: out.torque };
             let gravity = Vector3::new(0.0, -fluid.gravity * rb.mass() * rb.gravity_scale(), 0.0);
-            let relative = linear_velocity - water.velocity(&com_ws, time);
             let w = coefficients
                 .wrench(
                     scales,
                     &isometry.rotation,
                     rb.mass(),
-                    &world_inertia(rb, &isometry.rotation),
+                    &inertia_at(rb, &isometry.rotation),
                     &gravity,
                     &other,
                     &relative,
@@ -371,11 +375,12 @@ pub struct FloatingBodySet {
     time: f32,
 }
 
-/// At most this many submerged triangles for [`FloatingBodySet::insert`]'s radiation solve
-/// (its cost grows as the cube: about 1 s per frequency at 1 000); above it the body gets
-/// none and [`FloatingBody::radiation_error`] says so. Call
+/// At most this many hull triangles (all hulls of a body) for [`FloatingBodySet::insert`]'s
+/// radiation solve: about 1 200 under water for a boat floating at half its height (its cost
+/// grows as the cube of those: about 1 s per frequency at 1 000). Checked before the cut, on
+/// the mesh; above it the body gets none and [`FloatingBody::radiation_error`] says so. Call
 /// [`hull_core::potential_flow::natural_radiation`] yourself for larger meshes (offline).
-pub const RADIATION_PANEL_LIMIT: usize = 1200;
+pub const RADIATION_TRIANGLE_LIMIT: usize = 2400;
 
 /// The radiation solves of this process, for the bodies inserted after with the same meshes,
 /// mass properties and water (by value: the same inputs give the same bits, so the cache
@@ -642,7 +647,7 @@ impl FloatingBodySet {
 }
 
 /// [`natural_radiation`] for a rigid body of `meshes` (f32, turned to f64), within
-/// [`RADIATION_PANEL_LIMIT`].
+/// [`RADIATION_TRIANGLE_LIMIT`].
 fn solve_radiation(
     rb: &RigidBody,
     meshes: &[Arc<OwnedHull<f32>>],
@@ -656,17 +661,14 @@ fn solve_radiation(
         })
         .collect::<Result<_, _>>()
         .map_err(|_| PotentialFlowError::NoSubmergedPanels)?;
-    // Each triangle gives at most two pieces under water; most boats have about half their
-    // triangles there. A bound on the pieces, checked before the cubic solve.
+    // Checked on the mesh, before the rest draft and the cut: most boats have about half
+    // their triangles under water.
     let triangles: usize = hulls.iter().map(|h| h.triangles().len()).sum();
-    if triangles > 2 * RADIATION_PANEL_LIMIT {
-        return Err(PotentialFlowError::TooManyPanels { count: triangles, limit: 2 * RADIATION_PANEL_LIMIT });
+    if triangles > RADIATION_TRIANGLE_LIMIT {
+        return Err(PotentialFlowError::TooManyPanels { count: triangles, limit: RADIATION_TRIANGLE_LIMIT });
     }
     let props = rb.mass_properties().local_mprops;
-    let frame = UnitQuaternion::new_unchecked(Quaternion::from(props.principal_inertia_local_frame)).cast::<f64>();
-    let axes = frame.to_rotation_matrix().into_inner();
-    let inertia =
-        axes * Matrix3::from_diagonal(&convert::vector(props.principal_inertia()).cast::<f64>()) * axes.transpose();
+    let inertia = inertia_at(rb, &UnitQuaternion::identity()).cast::<f64>();
     let views: Vec<_> = hulls.iter().map(|h| h.as_hull()).collect();
     let fluid = Fluid { density: fluid.density as f64, gravity: fluid.gravity as f64 };
     let com = convert::point(props.local_com).cast::<f64>();
@@ -675,8 +677,9 @@ fn solve_radiation(
         .map_err(|_| PotentialFlowError::Singular)
 }
 
-/// The body's inertia tensor about its centre of mass, world frame, at `rotation`, kg·m².
-fn world_inertia(rb: &RigidBody, rotation: &UnitQuaternion<f32>) -> Matrix3<f32> {
+/// The body's inertia tensor about its centre of mass, kg·m², turned by `rotation` (the
+/// identity: the body frame).
+fn inertia_at(rb: &RigidBody, rotation: &UnitQuaternion<f32>) -> Matrix3<f32> {
     let props = &rb.mass_properties().local_mprops;
     let frame = UnitQuaternion::new_unchecked(Quaternion::from(props.principal_inertia_local_frame));
     let axes = (rotation * frame).to_rotation_matrix().into_inner();

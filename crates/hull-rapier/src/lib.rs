@@ -62,7 +62,7 @@ pub mod record;
 
 pub use error::{HullRapierError, SkipReason};
 pub use floating::{
-    BodyForces, FloatingBody, FloatingBodyHandle, FloatingBodySet, HullPart, RADIATION_PANEL_LIMIT, lead_time,
+    BodyForces, FloatingBody, FloatingBodyHandle, FloatingBodySet, HullPart, RADIATION_TRIANGLE_LIMIT, lead_time,
 };
 pub use hull_source::{HullSource, ShapeResolution, hull_from_collider};
 pub use propulsion::{Rudder, Thruster};

@@ -422,8 +422,9 @@ def radiation_from_capytaine(
         b = np.array([[r.radiation_damping[i] for r in results] for i in _CAPYTAINE_DOFS])
         return a, b
 
+    a_inf, _ = solve(np.inf)
+
     def natural(j: int) -> tuple[float, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        a_inf, _ = solve(np.inf)
         omega = math.sqrt(stiffness[j, j] / (m_c[j, j] + a_inf[j, j]))
         for _ in range(30):
             a, b = solve(omega)
@@ -451,7 +452,7 @@ def radiation_from_capytaine(
     # radiation damps nothing and the inertia is the rigid-lid added mass A(0).
     # Their rows and columns of B are zero: damping coupling a slow motion to an oscillating
     # one acts at the oscillation's frequency only.
-    a, b = solve(0.0)
+    a, _ = solve(0.0)
     for j in (0, 1, 5):
         frequencies_c[j] = 0.0
         added_c[:, j] = a[:, j]
