@@ -73,6 +73,7 @@ pub fn check_step(out: &WaterForces<f64>, area_slack: f64) {
         assert!(w.force.iter().chain(w.torque.iter()).all(|x| x.is_finite()), "{kind} not finite: {w:?}");
     }
     assert!(out.force.iter().chain(out.torque.iter()).all(|x| x.is_finite()));
+    assert!(out.center_of_mass.iter().all(|x| x.is_finite()), "centre of mass {:?}", out.center_of_mass);
     assert!(out.wetted_area.is_finite() && out.wetted_area >= 0.0);
     assert!(out.waterline_length.is_finite() && out.waterline_length >= 0.0);
     assert!(

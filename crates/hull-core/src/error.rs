@@ -239,7 +239,8 @@ pub enum StepError {
         got: usize,
     },
     /// The body pose (rotation, translation or centre of mass) has a NaN or infinite
-    /// component, or the rotation is not a unit quaternion.
+    /// component, the rotation is not a unit quaternion, or the centre of mass placed in
+    /// the world overflows (finite parts near `T::MAX` whose sum is not).
     NonFinitePose,
     /// The water returned a NaN or infinite elevation for a hull vertex.
     NonFiniteWaterHeight {
@@ -294,7 +295,11 @@ impl fmt::Display for StepError {
             Self::BufferTooSmall { buffer, needed, got } => {
                 write!(f, "{buffer} buffer too small: the hull needs {needed} entries, got {got}")
             }
-            Self::NonFinitePose => write!(f, "body pose is not finite (or its rotation is not a unit quaternion)"),
+            Self::NonFinitePose => write!(
+                f,
+                "body pose is not finite (or its rotation is not a unit quaternion, or its centre \
+                 of mass in the world overflows)"
+            ),
             Self::NonFiniteWaterHeight { vertex } => {
                 write!(f, "water elevation at hull vertex {vertex} is NaN or infinite")
             }

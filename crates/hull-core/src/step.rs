@@ -506,12 +506,15 @@ struct BodyFrame<'a, T: Real> {
 impl<'a, T: Real> BodyFrame<'a, T> {
     fn new(hull: &Hull<'a, T>, pose: &BodyPose<T>) -> Result<Self, StepError> {
         let blocks = hull.lanes().ok_or(StepError::NoTriangleBlocks)?;
-        if !pose.is_valid() {
+        // The world centre of mass is an output and the origin of every water query: finite
+        // parts can still overflow in `t + R G`.
+        let com_ws = pose.center_of_mass_ws();
+        if !(pose.is_valid() && com_ws.iter().all(|c| c.is_finite())) {
             return Err(StepError::NonFinitePose);
         }
         Ok(Self {
             blocks,
-            com_ws: pose.center_of_mass_ws(),
+            com_ws,
             pass: PieceFrame {
                 offset: hull.properties().centroid - pose.center_of_mass,
                 rotation: pose.position.rotation.to_rotation_matrix().into_inner(),
