@@ -10,10 +10,10 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hull_core::nalgebra::Vector3;
-use hull_core::water::{FlatWater, GerstnerWaves, SeaState, WaterSurface};
+use hull_core::water::{FlatWater, GerstnerWaves, WaterSurface, WavePressure};
 use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, shapes};
 use hull_validation::workload::{
-    bench_grid, bench_waves, every_force, heeled_pose, icosphere, wigley_grid, wigley_heeled, wigley_hull,
+    bench_grid, bench_sea, bench_waves, every_force, heeled_pose, icosphere, wigley_grid, wigley_heeled, wigley_hull,
 };
 use std::hint::black_box;
 
@@ -106,7 +106,7 @@ fn step(c: &mut Criterion) {
     }
     let gerstner = GerstnerWaves::new(bench_waves(4).components().to_vec(), 0.0, 0.8).unwrap();
     bench_hulls(c, "gerstner4/f32", &gerstner, &s32, pose32, None, 100, &FORCES);
-    let jonswap = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).airy::<f32>(32).unwrap();
+    let jonswap = bench_sea();
     bench_hulls(c, "jonswap32/f32", &jonswap, &s32, pose32, None, 100, &FORCES);
     // The seed's WaterController: a grid around the body, filled from the waves.
     bench_hulls(c, "heightfield/f32", &bench_grid(), &s32, pose32, None, 100, &ALL);
@@ -124,6 +124,13 @@ fn wigley(c: &mut Criterion) {
     bench_hulls(c, "wigley_flat/f32", &flat, &hull, pose, None, 50, &ALL);
     bench_hulls(c, "wigley_heightfield/f32", &wigley_grid(), &hull, pose, None, 50, &ALL);
     bench_hulls(c, "wigley_all_forces/f32", &flat, &hull, pose, Some(every_force::<f32>()), 50, &ALL);
+    // Issue 17's target workload: every force in a 32-component sea, with linear wave
+    // pressure (the default) and with the surface-following one, against flat water above.
+    let sea = bench_sea();
+    let surface = sea.clone().with_pressure(WavePressure::SurfaceFollowing);
+    let terms = Some(every_force::<f32>());
+    bench_hulls(c, "wigley_all_forces_jonswap32/f32", &sea, &hull, pose, terms, 50, &FORCES);
+    bench_hulls(c, "wigley_all_forces_jonswap32_surface/f32", &surface, &hull, pose, terms, 50, &FORCES);
 }
 
 /// The smallest hull: a unit cube (12 triangles), heeled and half submerged, flat water,

@@ -10,17 +10,20 @@
 //! - `hydrostatics`, `heightfield`, `all`: the same three keeping the pieces
 //!   (`Scratch::compute_with_pieces`);
 //! - `read`: `hydrostatics`, then every piece read back (only the reading is counted);
+//! - `sea`: `all_no_pieces` in the benches' 32-component JONSWAP sea with linear wave
+//!   pressure (the default); `sea_surface` with the surface-following pressure (reported,
+//!   not budgeted);
 //! - `fleet`: `FloatingBodySet::update_world` on the 100 Wigley boats of
 //!   `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces).
 //!
 //! `scripts/bench-guard` counts only the instructions inside the `guarded_*` functions
 //! (`--toggle-collect`) and divides by the calls × triangles this prints.
 
-use hull_core::water::{FlatWater, HeightField};
+use hull_core::water::{AiryWaves, FlatWater, HeightField, WaveComponent, WavePressure};
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, StepInput, WaterForces};
 use hull_rapier::FloatingBodySet;
 use hull_validation::workload::{
-    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
+    FleetHull, bench_grid, bench_sea, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
 };
 use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
@@ -104,6 +107,20 @@ fn guarded_forces(
     s.compute_with_pieces(h, &StepInput::new(*p, w).dt(1.0 / 60.0).motion(*m).fluid(*f).params(*params)).unwrap()
 }
 
+/// The call with every hydrodynamic term on, without pieces, in a sea.
+#[inline(never)]
+fn guarded_sea(
+    s: &mut Scratch<f32>,
+    h: &Hull<'_, f32>,
+    p: &BodyPose<f32>,
+    m: &BodyMotion<f32>,
+    w: &AiryWaves<f32, Vec<WaveComponent<f32>>>,
+    f: &Fluid<f32>,
+    params: &HydrodynamicParams<f32>,
+) -> WaterForces<f32> {
+    s.compute(h, &StepInput::new(*p, w).time(3.0).dt(1.0 / 60.0).motion(*m).fluid(*f).params(*params)).unwrap()
+}
+
 /// Every piece of the last step kept, read back in the world orientation.
 #[inline(never)]
 fn guarded_read(s: &Scratch<f32>, h: &Hull<'_, f32>) -> f32 {
@@ -139,6 +156,8 @@ fn main() {
     // The benches' grid: 65 × 65 at 0.1 m around the body, filled from 8 Airy components.
     let grid = bench_grid();
     let (motion, params) = every_force::<f32>();
+    let sea = bench_sea();
+    let sea_surface = sea.clone().with_pressure(WavePressure::SurfaceFollowing);
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
             "all_no_pieces" => {
@@ -150,6 +169,8 @@ fn main() {
                 black_box(guarded_read(&scratch, &view));
                 out
             }
+            "sea" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params),
+            "sea_surface" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea_surface, &fluid, &params),
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),
             "no_pieces_heightfield" => {

@@ -10,7 +10,8 @@
 //!   solver's cutting or pressure integration.
 //! - [`reference_step`]: the hydrostatic force and torque, wetted area and waterline length
 //!   of a hull in any water, the plain way: every vertex transformed and queried on its own,
-//!   every triangle clipped where the linear interpolation of its corner heights is zero
+//!   every triangle clipped where the linear interpolation of its corner pressure heads
+//!   (the water's [`WaterSurface::pressure_heads`], one vertex at a time) is zero
 //!   (Sutherland–Hodgman, fanned), and the linear pressure integrated over each fan
 //!   triangle with the textbook centre of pressure. It shares no code with the solver's
 //!   blocks, lanes, cut or sums.
@@ -106,7 +107,10 @@ pub fn reference_step<W: WaterSurface<f64> + ?Sized>(
             let r = pose.position.rotation * (v - pose.center_of_mass);
             let p = g + r;
             let eta = water.elevation(p.x, p.z, time).expect("the water answers at every vertex");
-            (r, (g.y - eta) + r.y)
+            // The water's pressure head (its linear-wave pressure, or the height itself).
+            let mut head = [(g.y - eta) + r.y];
+            water.pressure_heads(&[p], time, &mut head).expect("the water answers at every vertex");
+            (r, head[0])
         })
         .collect();
     let mut out = ReferenceStep {

@@ -7,7 +7,7 @@
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent};
+use hull_core::water::{AiryWaves, FlatWater, WaterSurface, WaveComponent, WavePressure};
 use hull_core::{
     BodyMotion, BodyPose, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, WaterForces,
     shapes,
@@ -101,20 +101,26 @@ fn deep_under_water_is_archimedes() {
     }
 }
 
-/// Deep under waves, the model's pressure is `ρ g (η(x, z) − y)` at any depth (PHYSICS.md:
-/// depth below the local surface; no decay with depth), so a small body feels the surface
-/// slope: `F = ρ g V (−∂η/∂x, 1, −∂η/∂z)`, here to 2 % of the horizontal part for a sphere
-/// 60 times smaller than the wavelength. This documents the model's known limit (a body at
-/// 1 km still feels surface waves); the vertical part stays Archimedes to 1e-3.
+/// Deep under waves (1 km), linear pressure (the default) has decayed to the hydrostatic
+/// `ρ g (mean − y)`: Archimedes exactly, no horizontal force. The surface-following option
+/// keeps Kerner's `ρ g (η − y)` at any depth, so a small body there still feels the surface
+/// slope, `F = ρ g V (−∂η/∂x, 1, −∂η/∂z)` (here to 2 % of the horizontal part for a sphere 60
+/// times smaller than the wavelength): the limit that linear pressure removes.
 #[test]
-fn deep_under_waves_the_pressure_follows_the_surface_slope() {
+fn deep_under_waves_linear_pressure_has_decayed_and_surface_following_has_not() {
     let waves = AiryWaves::new([WaveComponent::new(2.0, 60.0, 0.3, 0.0, None, 9.81).unwrap()], 0.0, None).unwrap();
+    let following = waves.clone().with_pressure(WavePressure::SurfaceFollowing);
     let hull = shapes::icosphere(1.0, 4).unwrap();
     let weight = Fluid::<f64>::sea_water().specific_weight() * hull.properties().volume;
     for (x, z, t) in [(5.0, -3.0, 0.0), (12.0, 4.0, 1.3), (-7.0, 20.0, 4.1)] {
         let pose = BodyPose::new(Isometry3::translation(x, -1000.0, z), Point3::origin());
         let mut scratch = Scratch::new(&hull.as_hull());
-        let out = scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &waves).time(t)).unwrap();
+        let linear = scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &waves).time(t)).unwrap();
+        let still =
+            scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &FlatWater::new(0.0)).time(t)).unwrap();
+        assert!(finite(&linear));
+        assert!((linear.force - still.force).norm() <= 1e-9 * weight, "{} vs {}", linear.force, still.force);
+        let out = scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, &following).time(t)).unwrap();
         assert!(finite(&out));
         // The elevation's slope at the centre, by central differences.
         let e = 1e-4;

@@ -780,3 +780,110 @@ fn no_dissipative_term_injects_energy_on_any_waters_surface_spinning_fast() {
         assert!(acted[kind.index()], "{kind} never acted");
     }
 }
+
+/// A height field that carries a water velocity: every relative-velocity term acts on the
+/// velocity relative to the grid's water. A hull at rest in a grid whose water moves at `U`
+/// feels, term by term, what the same hull moving at `−U` through a still grid feels (and a
+/// grid without velocities is still water).
+#[test]
+fn a_moving_height_field_drags_a_hull_at_rest_as_still_water_drags_a_moving_one() {
+    use hull_core::water::{HeightField, WaterSurface};
+    let params = HydrodynamicParams { air: None, ..all_on() };
+    let u = Vector3::new(1.5, 0.2, -0.7);
+    for (name, hull) in hulls() {
+        let mut moving =
+            HeightField::<f64, Vec<f64>>::allocate_with_velocity(33, 33, [-16.0, -16.0], 1.0, 0.0).unwrap();
+        // A swell's heights and a uniform velocity.
+        moving.fill(|x, z| 0.1 * (0.4 * x).sin() + 0.05 * (0.3 * z).cos()).unwrap();
+        moving.fill_velocity(|_, _| u).unwrap();
+        let mut still = HeightField::<f64, Vec<f64>>::allocate(33, 33, [-16.0, -16.0], 1.0, 0.0).unwrap();
+        still.heights_mut().copy_from_slice(moving.heights());
+        still.update_planes().unwrap();
+        assert_eq!(moving.uniform_velocity(), None);
+        assert_eq!(still.uniform_velocity(), Some(Vector3::zeros()));
+        assert_eq!(moving.velocity(&Point3::new(3.3, -2.0, 1.7), 0.0), u);
+        let pose = BodyPose::new(
+            Isometry3::from_parts(
+                Translation3::new(0.3, -0.2, 0.1),
+                UnitQuaternion::from_euler_angles(0.1, 0.4, -0.05),
+            ),
+            Point3::origin(),
+        );
+        let view = hull.as_hull();
+        let (mut a, mut b) = (Scratch::new(&view), Scratch::new(&view));
+        let at_rest = BodyMotion::at_rest(900.0);
+        let moving_body = BodyMotion { linear_velocity: -u, ..at_rest };
+        // Twice: the first step records the slamming history, the second uses it.
+        for _ in 0..2 {
+            let fa = a.compute(&view, &StepInput::new(pose, &moving).dt(DT).motion(at_rest).params(params)).unwrap();
+            let fb = b.compute(&view, &StepInput::new(pose, &still).dt(DT).motion(moving_body).params(params)).unwrap();
+            let scale = fb.breakdown.iter().map(|(_, w)| w.force.norm()).fold(1.0, f64::max);
+            for ((kind, wa), (_, wb)) in fa.breakdown.iter().zip(fb.breakdown.iter()) {
+                assert!(
+                    (wa.force - wb.force).norm() <= 1e-9 * scale && (wa.torque - wb.torque).norm() <= 1e-8 * scale,
+                    "{name} {kind}: {wa:?} vs {wb:?}"
+                );
+            }
+            let drag =
+                fb.breakdown[ForceKind::Viscous].force.norm() + fb.breakdown[ForceKind::PressureDrag].force.norm();
+            assert!(drag > 1.0, "{name}: not vacuous, {drag} N of drag");
+        }
+    }
+}
+
+/// Under linear wave pressure the step's heads are not heights, yet the water's velocity is
+/// asked with the height above the surface, `y − η`, at every wet vertex: a wrapper of the
+/// waves checks each call against its own elevation.
+#[test]
+fn the_water_velocity_is_asked_with_heights_not_pressure_heads() {
+    use hull_core::water::{AiryWaves, QUERY_LANES, WaterSurface, WaveComponent};
+    use std::cell::Cell;
+    struct Checked<'a>(AiryWaves<f64, [WaveComponent<f64>; 2]>, &'a Cell<usize>);
+    impl WaterSurface<f64> for Checked<'_> {
+        fn elevation(&self, x: f64, z: f64, t: f64) -> Result<f64, hull_core::WaterError> {
+            self.0.elevation(x, z, t)
+        }
+        fn pressure_head_lanes(
+            &self,
+            x: &[f64; QUERY_LANES],
+            y: &[f64; QUERY_LANES],
+            z: &[f64; QUERY_LANES],
+            t: f64,
+            heads: &mut [f64; QUERY_LANES],
+        ) -> Result<(), hull_core::WaterError> {
+            self.0.pressure_head_lanes(x, y, z, t, heads)
+        }
+        fn pressure_heads(&self, p: &[Point3<f64>], t: f64, heads: &mut [f64]) -> Result<(), hull_core::WaterError> {
+            self.0.pressure_heads(p, t, heads)
+        }
+        fn velocity(&self, p: &Point3<f64>, t: f64) -> Vector3<f64> {
+            self.0.velocity(p, t)
+        }
+        fn velocity_at(&self, p: &Point3<f64>, height: f64, t: f64) -> Vector3<f64> {
+            let expected = p.y - self.0.elevation(p.x, p.z, t).unwrap();
+            assert!((height - expected).abs() < 1e-9, "height {height} vs y − η {expected}");
+            self.1.set(self.1.get() + 1);
+            self.0.velocity_at(p, height, t)
+        }
+    }
+    let waves = AiryWaves::new(
+        [
+            WaveComponent::new(0.4, 12.0, 0.3, 0.1, None, 9.81).unwrap(),
+            WaveComponent::new(0.2, 5.0, -0.8, 1.3, None, 9.81).unwrap(),
+        ],
+        0.0,
+        None,
+    )
+    .unwrap();
+    let calls = Cell::new(0);
+    let water = Checked(waves, &calls);
+    let hull = shapes::wigley(10.0, 1.0, 0.625, 0.5, 24, 6).unwrap();
+    let view = hull.as_hull();
+    let mut scratch = Scratch::new(&view);
+    let motion = BodyMotion { linear_velocity: Vector3::new(2.0, 0.1, 0.3), ..BodyMotion::at_rest(3000.0) };
+    for t in [0.0, 1.3, 2.9] {
+        let pose = BodyPose::new(Isometry3::translation(0.5, -0.3, 0.2), Point3::origin());
+        scratch.compute(&view, &StepInput::new(pose, &water).time(t).dt(DT).motion(motion).params(all_on())).unwrap();
+    }
+    assert!(calls.get() > 100, "{} velocity queries", calls.get());
+}

@@ -153,6 +153,19 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithoutBounds<W> {
     ) -> Result<(), WaterError> {
         self.0.elevation_lanes(x, z, time, out)
     }
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.0.pressure_head_lanes(x, y, z, time, heads)
+    }
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        self.0.pressure_heads(points, time, heads)
+    }
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.0.velocity(point, time)
     }

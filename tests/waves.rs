@@ -2,11 +2,12 @@
 //! waterline loops, and the water surfaces' own formulas.
 
 use std::collections::HashMap;
+use std::f64::consts::TAU;
 
 use hull_core::nalgebra::{Isometry3, Point3, UnitQuaternion, Vector2, Vector3};
 use hull_core::water::{
     AiryWaves, EdgePolicy, FlatWater, GerstnerWaves, HeightField, SeaState, Spectrum, WaterSurface, WaveComponent,
-    WithCurrent,
+    WavePressure, WithCurrent, dispersion_wavenumber,
 };
 use hull_core::{BodyPose, Fluid, OwnedHull, Scratch, StepInput, WaterError, WaterForces, shapes};
 use hull_validation::Rng;
@@ -160,7 +161,7 @@ fn waterline_forms_closed_loops() {
 fn airy_dispersion_and_surface_velocity() {
     // ω² = g k tanh(k D), and the vertical water velocity at the surface is ∂η/∂t.
     let c = WaveComponent::new(0.3, 20.0, 0.0, 0.0, Some(4.0), G).unwrap();
-    let k = std::f64::consts::TAU / 20.0;
+    let k = TAU / 20.0;
     assert!((c.angular_frequency.powi(2) - G * k * (k * 4.0).tanh()).abs() < 1e-12);
     for depth in [None, Some(4.0)] {
         let comp = WaveComponent::new(0.3, 20.0, 0.7, 0.2, depth, G).unwrap();
@@ -222,15 +223,105 @@ fn gerstner_inversion_and_crest_shape() {
         // Q = 0 is the Airy surface.
         assert!((linear.elevation(x, z, t).unwrap() - airy.elevation(x, z, t).unwrap()).abs() < 1e-12);
     }
-    // Sharper crests: along the direction of the first wave, a single-component
-    // trochoid is above its mean level over less than half of a wavelength.
+    // Sharper crests, flatter troughs: along the direction of the first wave, a
+    // single-component trochoid's crest stands higher above its spatial mean (0) than its
+    // trough sinks below it, by twice the set-up Q k a² / 2, and it is above the mean over
+    // less than half of a wavelength.
     let single = GerstnerWaves::new([comps[0]], 0.0, 0.9).unwrap();
     let samples = 2000;
-    let above =
-        (0..samples).filter(|i| single.elevation(10.0 * *i as f64 / samples as f64, 0.0, 0.0).unwrap() > 0.0).count();
-    assert!((above as f64) < 0.45 * samples as f64, "{above}");
+    let heights: Vec<f64> =
+        (0..samples).map(|i| single.elevation(10.0 * i as f64 / samples as f64, 0.0, 0.0).unwrap()).collect();
+    let (crest, trough) = heights.iter().fold((f64::MIN, f64::MAX), |(hi, lo), &h| (hi.max(h), lo.min(h)));
+    let set_up = 0.5 * 0.9 * comps[0].wavenumber * comps[0].amplitude.powi(2);
+    assert!((crest - (0.5 + set_up)).abs() < 1e-4 && (trough + (0.5 - set_up)).abs() < 1e-4, "{crest} {trough}");
+    let above = heights.iter().filter(|&&h| h > 0.0).count();
+    assert!((above as f64) < 0.47 * samples as f64, "{above}");
     // Looping crests are refused.
     assert!(GerstnerWaves::new([WaveComponent::new(2.0, 10.0, 0.0, 0.0, None, G).unwrap()], 0.0, 1.0).is_err());
+}
+
+/// The rest position by plain fixed-point iteration, `p₀ ← p + Σ bᵢ dᵢ sin θᵢ(p₀)`: a
+/// contraction of factor `S = Σ Q aᵢ kᵢ < 1`, so slow near 1 but sure; run to convergence it
+/// is an independent reference for the safeguarded Newton search.
+fn rest_position_by_contraction(
+    waves: &GerstnerWaves<f64, Vec<WaveComponent<f64>>>,
+    x: f64,
+    z: f64,
+    t: f64,
+) -> Vector2<f64> {
+    let target = Vector2::new(x, z);
+    let mut p0 = target;
+    for _ in 0..20_000 {
+        let mut next = target;
+        for c in waves.components() {
+            next += c.direction * (waves.steepness() * c.amplitude * c.phase_at(p0.x, p0.y, t).sin());
+        }
+        if next == p0 {
+            break;
+        }
+        p0 = next;
+    }
+    p0
+}
+
+#[test]
+fn gerstner_heights_are_accurate_up_to_the_steepest_accepted_sea() {
+    // Three components whose slopes Σ Q a k reach 0.8 … 0.99 (the largest accepted).
+    let base = [(1.0, 30.0, 0.0, 0.0), (0.5, 14.0, 0.5, 1.0), (0.25, 7.0, -0.4, 2.0)];
+    let slope_of = |scale: f64| base.iter().map(|&(a, l, _, _)| scale * a * TAU / l).sum::<f64>();
+    let mut rng = Rng(11);
+    for target in [0.8, 0.9, 0.95, 0.9899] {
+        let scale = target / slope_of(1.0);
+        let comps: Vec<_> =
+            base.iter().map(|&(a, l, d, p)| WaveComponent::new(scale * a, l, d, p, None, G).unwrap()).collect();
+        let waves = GerstnerWaves::new(comps, 0.0, 1.0).unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..300 {
+            let (x, z, t) = (rng.range(-60.0, 60.0), rng.range(-60.0, 60.0), rng.range(0.0, 30.0));
+            let reference = waves.surface_point(rest_position_by_contraction(&waves, x, z, t), 0.0 + t).1;
+            worst = worst.max((waves.elevation(x, z, t).unwrap() - reference).abs());
+        }
+        assert!(worst < 1e-6, "Σ Q a k = {target}: height error {worst} m");
+    }
+    // Steeper than the limit: refused, naming the fix.
+    let comps: Vec<_> = base
+        .iter()
+        .map(|&(a, l, d, p)| WaveComponent::new(a * 1.0 / slope_of(1.0), l, d, p, None, G).unwrap())
+        .collect();
+    let err = GerstnerWaves::new(comps, 0.0, 1.0).unwrap_err();
+    assert!(err.to_string().contains("0.99"), "{err}");
+}
+
+#[test]
+fn gerstner_velocity_is_airy_at_zero_steepness_and_its_mean_level_is_the_mean() {
+    let comps = vec![
+        WaveComponent::new(0.5, 10.0, 0.0, 0.0, None, G).unwrap(),
+        WaveComponent::new(0.2, 6.0, 0.9, 1.0, None, G).unwrap(),
+    ];
+    let airy = AiryWaves::new(comps.clone(), 0.2, None).unwrap();
+    let flat = GerstnerWaves::new(comps.clone(), 0.2, 0.0).unwrap();
+    let mut rng = Rng(2);
+    for _ in 0..100 {
+        let p = Point3::new(rng.range(-20.0, 20.0), rng.range(-3.0, 0.5), rng.range(-20.0, 20.0));
+        let t = rng.range(0.0, 10.0);
+        let (a, b) = (airy.velocity(&p, t), flat.velocity(&p, t));
+        assert!((a - b).norm() < 1e-12, "{a} vs {b}");
+        assert!(a.x.abs() + a.z.abs() > 0.0 || p.y > 0.4);
+    }
+    // A trochoid of one component (Q = 1, k a = 0.5): its surface averaged over a wavelength
+    // is the mean level (the set-up Q k a²/2 = 0.04 m compensates the crowding under the
+    // crests), and the particles orbit at Airy's speed a ω.
+    let c = WaveComponent::new(0.8 / TAU * 10.0 * 0.5, 10.0, 0.0, 0.0, None, G).unwrap();
+    let single = GerstnerWaves::new(vec![c], 0.3, 1.0).unwrap();
+    let n = 4000;
+    let mean: f64 =
+        (0..n).map(|i| single.elevation(10.0 * i as f64 / n as f64, 1.0, 0.7).unwrap()).sum::<f64>() / n as f64;
+    assert!((mean - 0.3).abs() < 1e-9, "spatial mean {mean}");
+    let uncompensated = 0.3 - 0.5 * c.wavenumber * c.amplitude * c.amplitude;
+    assert!((mean - uncompensated).abs() > 0.03);
+    let surface = Point3::new(2.0, single.elevation(2.0, 0.0, 1.0).unwrap() - 1e-9, 0.0);
+    let u = single.velocity(&surface, 1.0);
+    assert!((u.norm() - c.amplitude * c.angular_frequency).abs() < 1e-6 * u.norm(), "{u}");
 }
 
 #[test]
@@ -245,7 +336,7 @@ fn sea_state_has_the_requested_height_and_is_reproducible() {
     // Frequencies follow the spectrum: the median sampled ω is near the peak.
     let mut omegas: Vec<f64> = a.components().iter().map(|c| c.angular_frequency).collect();
     omegas.sort_by(f64::total_cmp);
-    let wp = std::f64::consts::TAU / 8.0;
+    let wp = TAU / 8.0;
     assert!((omegas[32] / wp - 1.0).abs() < 0.15, "median ω / ω_p = {}", omegas[32] / wp);
     // Deep-water dispersion and spread around the mean direction.
     for c in a.components() {
@@ -259,15 +350,56 @@ fn sea_state_has_the_requested_height_and_is_reproducible() {
     assert!((var / m0 - 1.0).abs() < 0.15, "variance ratio {}", var / m0);
     // Pierson–Moskowitz: the peak of S(ω) is at ω_p.
     let pm = Spectrum::PiersonMoskowitz { hs: 2.0, tp: 10.0 };
-    let wp = std::f64::consts::TAU / 10.0;
+    let wp = TAU / 10.0;
     assert!(pm.density(wp) > pm.density(wp * 0.98) && pm.density(wp) > pm.density(wp * 1.02));
+}
+
+#[test]
+fn finite_depth_dispersion_and_a_narrow_sea_over_five_metres() {
+    // The root of ω² = g k tanh(k d), over kd from very shallow to deep.
+    for &d in &[0.05, 0.5, 5.0, 50.0, 500.0] {
+        for &omega in &[0.05, 0.3, 0.785, 2.0, 8.0] {
+            let k = dispersion_wavenumber(omega, Some(d), G);
+            let residual = G * k * (k * d).tanh() - omega * omega;
+            assert!(residual.abs() <= 1e-12 * omega * omega, "d {d} ω {omega}: residual {residual}");
+            // Shallower water, shorter waves; deep water is the limit.
+            assert!(k >= omega * omega / G * (1.0 - 1e-15));
+        }
+    }
+    assert_eq!(dispersion_wavenumber(1.0, None, G), 1.0 / G);
+    // A narrow JONSWAP sea (γ = 20), T_p = 8 s, over the seed's 5 m of water: the median
+    // component's wavelength is the finite-depth one at ω_p: 53.0815 m (scipy's brentq on
+    // the same relation gives 53.081522; deep water: 99.9 m).
+    let sea = SeaState::jonswap(1.0, 8.0, 20.0).with_depth(5.0).with_seed(3);
+    let waves = sea.airy::<f64>(64).unwrap();
+    assert_eq!(waves.depth(), Some(5.0));
+    let mut lengths: Vec<f64> = waves.components().iter().map(|c| c.wavelength()).collect();
+    lengths.sort_by(f64::total_cmp);
+    let wp = TAU / 8.0;
+    let expected = TAU / dispersion_wavenumber(wp, Some(5.0), G);
+    assert!((expected - 53.081522).abs() < 1e-5, "λ_p over 5 m: {expected}");
+    assert!((lengths[32] / expected - 1.0).abs() < 0.05, "median λ {} vs {expected}", lengths[32]);
+    for c in waves.components() {
+        let k = c.wavenumber;
+        assert!((c.angular_frequency.powi(2) - G * k * (k * 5.0).tanh()).abs() < 1e-12);
+    }
+    // The same seed in deep water: the same frequencies, longer waves.
+    let deep = SeaState::jonswap(1.0, 8.0, 20.0).with_seed(3).airy::<f64>(64).unwrap();
+    for (a, b) in waves.components().iter().zip(deep.components()) {
+        assert_eq!(a.angular_frequency, b.angular_frequency);
+        assert!(b.wavelength() > a.wavelength());
+    }
+    assert!(SeaState::jonswap(1.0, 8.0, 3.3).with_depth(0.0).validate().is_err());
+    assert!(SeaState::jonswap(1.0, 8.0, 3.3).with_depth(f64::NAN).validate().is_err());
 }
 
 #[test]
 fn height_field_following_the_body_matches_the_waves_it_samples() {
     // The seed's WaterController: a grid re-centred on the body and filled from the waves
     // each step gives nearly the same force as querying the waves directly.
-    let waves = swell();
+    // A grid knows heights only, so it carries the surface-following pressure: compared
+    // with the same pressure of the waves.
+    let waves = swell().with_pressure(WavePressure::SurfaceFollowing);
     let hull = shapes::wigley(10.0, 1.2, 0.6, 0.5, 30, 8).unwrap();
     let pose = Isometry3::from_parts(
         Vector3::new(103.0, -0.1, -47.0).into(),
@@ -337,4 +469,30 @@ fn f32_agrees_with_f64_in_waves_and_on_a_height_field() {
         assert!((b.force.cast::<f64>() - a.force).norm() < 2e-5 * a.force.norm(), "{} vs {}", b.force, a.force);
         assert!((b.torque.cast::<f64>() - a.torque).norm() < 2e-5 * a.force.norm() * 10.0);
     }
+}
+
+#[test]
+fn a_following_grid_with_velocity_samples_the_waves_surface_velocity() {
+    let waves = swell();
+    let mut grid = HeightField::<f64, Vec<f64>>::allocate_with_velocity(21, 17, [0.0, 0.0], 0.5, 0.0).unwrap();
+    grid.follow(12.3, -4.0, &waves, 2.5).unwrap();
+    let [x0, z0] = grid.origin();
+    let velocities = grid.velocities().unwrap().to_vec();
+    for i in [0, 7, 20] {
+        for j in [0, 9, 16] {
+            let (x, z) = (x0 + 0.5 * i as f64, z0 + 0.5 * j as f64);
+            let eta = waves.elevation(x, z, 2.5).unwrap();
+            assert_eq!(grid.heights()[i * 17 + j], eta);
+            let u = waves.velocity(&Point3::new(x, eta, z), 2.5);
+            let k = 3 * (i * 17 + j);
+            assert_eq!(Vector3::new(velocities[k], velocities[k + 1], velocities[k + 2]), u);
+            // At a node the interpolation is the node's value, at every depth.
+            assert!((grid.velocity(&Point3::new(x, eta - 1.0, z), 0.0) - u).norm() < 1e-12);
+        }
+    }
+    // Bad velocities are refused by name; a grid without them cannot be given any.
+    grid.velocities_mut().unwrap()[4] = f64::NAN;
+    assert!(matches!(grid.update_planes(), Err(WaterError::InvalidParameter { name: "velocities", .. })));
+    let mut plain = HeightField::<f64, Vec<f64>>::allocate(3, 3, [0.0, 0.0], 1.0, 0.0).unwrap();
+    assert!(plain.velocities().is_none() && plain.fill_velocity(|_, _| Vector3::x()).is_err());
 }

@@ -7,7 +7,7 @@
 #![no_main]
 
 use hull_core::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
-use hull_core::water::{AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent};
+use hull_core::water::{AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent, WavePressure};
 use hull_core::{BodyMotion, BodyPose, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput, shapes};
 use hull_fuzz::{Input, accept};
 use libfuzzer_sys::fuzz_target;
@@ -115,12 +115,14 @@ fuzz_target!(|data: &[u8]| {
                 .map(|_| WaveComponent::new(input.f64(), input.f64(), input.f64(), input.f64(), depth, 9.81))
                 .collect();
             let Ok(comps) = comps else { return };
+            // Either pressure model: linear theory's (the default) or surface-following.
+            let pressure = if input.bool() { WavePressure::Linear } else { WavePressure::SurfaceFollowing };
             if input.bool() {
                 let Ok(waves) = AiryWaves::new(comps, input.f64(), depth) else { return };
-                run(&mut input, &hull, &waves);
+                run(&mut input, &hull, &waves.with_pressure(pressure));
             } else {
                 let Ok(waves) = GerstnerWaves::new(comps, input.f64(), input.f64()) else { return };
-                run(&mut input, &hull, &waves);
+                run(&mut input, &hull, &waves.with_pressure(pressure));
             }
         }
         _ => {

@@ -258,7 +258,14 @@ pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
     // The water's velocity per vertex needs the vertices' world points and heights.
     let uniform_velocity = water.uniform_velocity();
     let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
-    let heights = frame.heights(hull, pose, water, time, velocity_per_vertex, points_ws, heights)?;
+    let above = match velocity_per_vertex {
+        true => {
+            check_len(BufferKind::WaterVelocities, water_velocities.len(), hull.vertices().len())?;
+            Some(&mut water_velocities[..])
+        }
+        false => None,
+    };
+    let heights = frame.heights(hull, pose, water, time, above, points_ws, heights)?;
     let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
     let triangle_count = hull.triangles().len();
     let mut breakdown = ForceBreakdown::zero();
@@ -267,7 +274,6 @@ pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
         let water_velocity = match (uniform_velocity, &heights) {
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
             (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
-                check_len(BufferKind::WaterVelocities, water_velocities.len(), n)?;
                 let velocities = &mut water_velocities[..n];
                 water_velocities_of_wet_triangles(
                     hull.triangles(),
@@ -467,26 +473,32 @@ fn hull_damping<T: Real>(
 fn water_velocities_of_wet_triangles<T: Real, W: WaterSurface<T> + ?Sized>(
     triangles: &[[u32; 3]],
     points_ws: &[Point3<T>],
-    heights: &[T],
+    heads: &[T],
     water: &W,
     time: T,
     velocities: &mut [Vector3<T>],
 ) -> Result<(), StepError> {
-    let unneeded = Vector3::repeat(T::lit(f64::NAN));
-    velocities.fill(unneeded);
+    // On entry `velocities[v].x` holds the height above the surface `y − η` that the height
+    // pass kept (`heads` may be pressure heads); `y` marks the vertices needed (0) or not
+    // (NaN). A head and its height have the same sign.
+    let nan = T::lit(f64::NAN);
+    for u in velocities.iter_mut() {
+        u.y = nan;
+    }
     for tri in triangles {
         let [i, j, k] = tri.map(|v| v as usize);
-        if heights[i] < T::zero() || heights[j] < T::zero() || heights[k] < T::zero() {
+        if heads[i] < T::zero() || heads[j] < T::zero() || heads[k] < T::zero() {
             for v in [i, j, k] {
-                velocities[v] = Vector3::zeros();
+                velocities[v].y = T::zero();
             }
         }
     }
     for (vertex, u) in velocities.iter_mut().enumerate() {
-        if !u.x.is_finite() {
+        if !u.y.is_finite() {
+            *u = Vector3::repeat(nan);
             continue;
         }
-        *u = water.velocity_at(&points_ws[vertex], heights[vertex], time);
+        *u = water.velocity_at(&points_ws[vertex], u.x, time);
         if !u.iter().all(|c| c.is_finite()) {
             return Err(StepError::NonFiniteWaterVelocity { vertex });
         }
@@ -534,10 +546,11 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         pose: &BodyPose<T>,
         water: &W,
         time: T,
-        per_vertex: bool,
+        mut above: Option<&mut [Vector3<T>]>,
         points_ws: &mut [Point3<T>],
         heights: &'h mut [T],
     ) -> Result<HeightSource<'h, T>, StepError> {
+        let per_vertex = above.is_some();
         if !time.is_finite() {
             return Err(StepError::NonFinitePose);
         }
@@ -577,9 +590,9 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         let (height_chunks, height_rest) = heights.as_chunks_mut::<LANES>();
         for (c, (vertices, h)) in vertex_chunks.iter().zip(height_chunks).enumerate() {
             let [x, y, z] = rotate_lanes(vertices, &center_of_mass, r);
-            let (mut world_x, mut world_z) = ([T::zero(); LANES], [T::zero(); LANES]);
+            let (mut world_x, mut world_y, mut world_z) = ([T::zero(); LANES], [T::zero(); LANES], [T::zero(); LANES]);
             for l in 0..LANES {
-                (world_x[l], world_z[l]) = (com_ws.x + x[l], com_ws.z + z[l]);
+                (world_x[l], world_y[l], world_z[l]) = (com_ws.x + x[l], com_ws.y + y[l], com_ws.z + z[l]);
             }
             if let Some(ws) = ws_chunks.get_mut(c) {
                 for l in 0..LANES {
@@ -588,10 +601,19 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             }
             water.elevation_lanes(&world_x, &world_z, time, h)?;
             for l in 0..LANES {
-                finite &= h[l].is_finite();
                 highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
                 h[l] = (com_ws.y - h[l]) + y[l];
             }
+            // The heights above the surface, kept for the water's velocity per vertex.
+            if let Some(above) = above.as_deref_mut() {
+                for l in 0..LANES {
+                    above[c * LANES + l].x = h[l];
+                }
+            }
+            // Heights to pressure heads (waves with linear pressure; nothing by default).
+            // A non-finite elevation gives a non-finite head.
+            water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
+            finite &= h.iter().all(|h| h.is_finite());
         }
         let mut rest_points = [Point3::origin(); LANES];
         let mut rest_y = [T::zero(); LANES];
@@ -604,11 +626,16 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             ws_rest.copy_from_slice(rest_points);
         }
         water.elevations(rest_points, time, height_rest)?;
+        let first_rest = n - height_rest.len();
         for (l, (h, y)) in height_rest.iter_mut().zip(rest_y).enumerate() {
-            finite &= h.is_finite();
             highest_seen[l] = if *h > highest_seen[l] { *h } else { highest_seen[l] };
             *h = (com_ws.y - *h) + y;
+            if let Some(above) = above.as_deref_mut() {
+                above[first_rest + l].x = *h;
+            }
         }
+        water.pressure_heads(rest_points, time, height_rest)?;
+        finite &= height_rest.iter().all(|h| h.is_finite());
         first_non_finite_elevation(finite, heights)?;
         if let Some((_, highest)) = bounds
             && highest_seen.iter().any(|&eta| eta > highest)

@@ -4,7 +4,7 @@
 use hull_core::nalgebra::{self, Point3, Vector3};
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
-    QUERY_LANES, SeaState, WaterSurface, WaveComponent,
+    QUERY_LANES, SeaState, WaterSurface, WaveComponent, WavePressure,
 };
 use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -16,11 +16,33 @@ use crate::errors::{argument, water as water_err};
 /// What kind of surface, with its parameters.
 #[derive(Clone, Debug)]
 pub enum WaterKind {
-    Flat { level: f64 },
-    Airy { components: Vec<[f64; 4]>, depth: Option<f64>, mean_level: f64 },
-    Gerstner { components: Vec<[f64; 4]>, steepness: f64, mean_level: f64 },
-    Sea { state: SeaState, components: usize },
-    Grid { nx: usize, nz: usize, origin: [f64; 2], spacing: f64, heights: Vec<f64>, clamp: bool },
+    Flat {
+        level: f64,
+    },
+    Airy {
+        components: Vec<[f64; 4]>,
+        depth: Option<f64>,
+        mean_level: f64,
+    },
+    Gerstner {
+        components: Vec<[f64; 4]>,
+        steepness: f64,
+        mean_level: f64,
+    },
+    Sea {
+        state: SeaState,
+        components: usize,
+    },
+    /// `velocities`: three per node (x-major), or none (still water under the grid).
+    Grid {
+        nx: usize,
+        nz: usize,
+        origin: [f64; 2],
+        spacing: f64,
+        heights: Vec<f64>,
+        velocities: Option<Vec<f64>>,
+        clamp: bool,
+    },
 }
 
 /// A water surface's full description.
@@ -30,6 +52,8 @@ pub struct WaterSpec {
     pub density: f64,
     pub current: Vector3<f64>,
     pub gravity: f64,
+    /// The pressure model of waves (ignored by flat water and grids).
+    pub pressure: WavePressure,
 }
 
 /// Any of the surfaces, in `T`, with its current.
@@ -76,6 +100,19 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
     ) -> Result<(), WaterError> {
         self.inner().elevation_lanes(x, z, time, out)
     }
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.inner().pressure_head_lanes(x, y, z, time, heads)
+    }
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        self.inner().pressure_heads(points, time, heads)
+    }
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.inner().velocity(point, time) + self.current
     }
@@ -106,28 +143,55 @@ impl WaterSpec {
     pub fn build<T: Real>(&self) -> Result<AnyWater<T>, WaterError> {
         let surface = match &self.kind {
             WaterKind::Flat { level } => Surface::Flat(CoreFlat::new(T::lit(*level))),
-            WaterKind::Airy { components: c, depth, mean_level } => Surface::Airy(CoreAiry::new(
-                components(c, *depth, self.gravity)?,
-                T::lit(*mean_level),
-                depth.map(T::lit),
-            )?),
-            WaterKind::Gerstner { components: c, steepness, mean_level } => Surface::Gerstner(CoreGerstner::new(
-                components(c, None, self.gravity)?,
-                T::lit(*mean_level),
-                T::lit(*steepness),
-            )?),
-            WaterKind::Sea { state, components } => Surface::Airy(state.airy::<T>(*components)?),
-            WaterKind::Grid { nx, nz, origin, spacing, heights, clamp } => {
-                let mut grid =
-                    CoreGrid::allocate(*nx, *nz, [T::lit(origin[0]), T::lit(origin[1])], T::lit(*spacing), T::zero())?;
-                for (dst, src) in grid.heights_mut().iter_mut().zip(heights) {
-                    *dst = T::lit(*src);
-                }
-                grid.update_planes()?;
+            WaterKind::Airy { components: c, depth, mean_level } => Surface::Airy(
+                CoreAiry::new(components(c, *depth, self.gravity)?, T::lit(*mean_level), depth.map(T::lit))?
+                    .with_pressure(self.pressure),
+            ),
+            WaterKind::Gerstner { components: c, steepness, mean_level } => Surface::Gerstner(
+                CoreGerstner::new(components(c, None, self.gravity)?, T::lit(*mean_level), T::lit(*steepness))?
+                    .with_pressure(self.pressure),
+            ),
+            WaterKind::Sea { state, components } => {
+                Surface::Airy(state.airy::<T>(*components)?.with_pressure(self.pressure))
+            }
+            WaterKind::Grid { nx, nz, origin, spacing, heights, velocities, clamp } => {
+                let origin = [T::lit(origin[0]), T::lit(origin[1])];
+                let mut grid = match velocities {
+                    Some(_) => CoreGrid::allocate_with_velocity(*nx, *nz, origin, T::lit(*spacing), T::zero())?,
+                    None => CoreGrid::allocate(*nx, *nz, origin, T::lit(*spacing), T::zero())?,
+                };
+                fill_grid(&mut grid, heights, velocities.as_deref())?;
                 Surface::Grid(grid.with_edge_policy(if *clamp { EdgePolicy::Clamp } else { EdgePolicy::Error }))
             }
         };
         Ok(AnyWater { surface, current: self.current.map(T::lit) })
+    }
+}
+
+/// Copies `heights` (and `velocities`, three per node) into `grid` and updates its planes.
+pub fn fill_grid<T: Real>(
+    grid: &mut CoreGrid<T, Vec<T>>,
+    heights: &[f64],
+    velocities: Option<&[f64]>,
+) -> Result<(), WaterError> {
+    for (dst, src) in grid.heights_mut().iter_mut().zip(heights) {
+        *dst = T::lit(*src);
+    }
+    if let (Some(dst), Some(src)) = (grid.velocities_mut(), velocities) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = T::lit(*s);
+        }
+    }
+    grid.update_planes()
+}
+
+impl<T: Real> AnyWater<T> {
+    /// The height field, if this water is one.
+    pub fn grid_mut(&mut self) -> Option<&mut CoreGrid<T, Vec<T>>> {
+        match &mut self.surface {
+            Surface::Grid(g) => Some(g),
+            _ => None,
+        }
     }
 }
 
@@ -152,9 +216,41 @@ impl Water {
             Some(c) => vec3(c, "current")?,
             None => Vector3::zeros(),
         };
-        let spec = WaterSpec { kind, density, current, gravity };
+        let spec = WaterSpec { kind, density, current, gravity, pressure: WavePressure::Linear };
         let surface = spec.build::<f64>().map_err(water_err)?;
         Ok(Self { spec, surface })
+    }
+
+    /// The water of an existing description (its values checked again).
+    pub fn from_spec(spec: WaterSpec) -> PyResult<Self> {
+        let surface = spec.build::<f64>().map_err(water_err)?;
+        Ok(Self { spec, surface })
+    }
+
+    /// The same waves with the pressure model named `pressure`: `"linear"` (linear theory's
+    /// incident-wave pressure, decaying with depth) or `"surface"` (hydrostatic under the
+    /// local surface, Kerner's).
+    pub fn with_pressure(mut self, pressure: &str) -> PyResult<Self> {
+        self.spec.pressure = match pressure {
+            "linear" => WavePressure::Linear,
+            "surface" => WavePressure::SurfaceFollowing,
+            other => {
+                return Err(argument(format!(
+                    "pressure: expected \"linear\" (decaying with depth, the default) or \"surface\" \
+                     (hydrostatic under the local surface), got {other:?}"
+                )));
+            }
+        };
+        self.surface = self.spec.build::<f64>().map_err(water_err)?;
+        Ok(self)
+    }
+
+    /// The pressure model's name (`"linear"` or `"surface"`).
+    pub fn pressure_name(&self) -> &'static str {
+        match self.spec.pressure {
+            WavePressure::Linear => "linear",
+            WavePressure::SurfaceFollowing => "surface",
+        }
     }
 
     fn height(&self, py: Python<'_>, x: &Bound<'_, PyAny>, z: &Bound<'_, PyAny>, t: f64) -> PyResult<Py<PyAny>> {
@@ -308,7 +404,7 @@ pub struct AiryWaves(pub Water);
 #[pymethods]
 impl AiryWaves {
     #[new]
-    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, depth = None, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81))]
+    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, depth = None, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
     #[allow(clippy::too_many_arguments)]
     fn py_new(
         py: Python<'_>,
@@ -321,12 +417,19 @@ impl AiryWaves {
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
+        pressure: &str,
     ) -> PyResult<Self> {
         let zero = 0.0f64.into_pyobject(py)?.into_any();
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Airy { components, depth, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::new(kind, density, current, gravity)?))
+        Ok(Self(Water::new(kind, density, current, gravity)?.with_pressure(pressure)?))
+    }
+
+    /// The pressure model: `"linear"` or `"surface"`.
+    #[getter]
+    fn pressure(&self) -> &'static str {
+        self.0.pressure_name()
     }
 }
 water_methods!(AiryWaves);
@@ -338,7 +441,7 @@ pub struct GerstnerWaves(pub Water);
 #[pymethods]
 impl GerstnerWaves {
     #[new]
-    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, steepness = 1.0, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81))]
+    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, steepness = 1.0, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
     #[allow(clippy::too_many_arguments)]
     fn py_new(
         py: Python<'_>,
@@ -351,12 +454,19 @@ impl GerstnerWaves {
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
+        pressure: &str,
     ) -> PyResult<Self> {
         let zero = 0.0f64.into_pyobject(py)?.into_any();
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Gerstner { components, steepness, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::new(kind, density, current, gravity)?))
+        Ok(Self(Water::new(kind, density, current, gravity)?.with_pressure(pressure)?))
+    }
+
+    /// The pressure model: `"linear"` or `"surface"`.
+    #[getter]
+    fn pressure(&self) -> &'static str {
+        self.0.pressure_name()
     }
 }
 water_methods!(GerstnerWaves);
@@ -376,13 +486,16 @@ impl Sea {
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
+        depth: Option<f64>,
+        pressure: &str,
     ) -> PyResult<Self> {
         let components = components.to_usize("components")?;
+        state.depth = depth;
         state.direction = direction;
         state.spreading = spreading;
         state.seed = seed.0;
         state.gravity = gravity;
-        Ok(Self(Water::new(WaterKind::Sea { state, components }, density, current, gravity)?))
+        Ok(Self(Water::new(WaterKind::Sea { state, components }, density, current, gravity)?.with_pressure(pressure)?))
     }
 }
 
@@ -390,11 +503,12 @@ impl Sea {
 impl Sea {
     /// A JONSWAP sea: significant height `hs` (m), peak period `tp` (s), peak enhancement
     /// `gamma`, mean direction (rad from +X towards +Z), cos-2s `spreading` (None:
-    /// long-crested), `components` and `seed`.
+    /// long-crested), `components` and `seed`; `depth` (m below the mean level, None: deep
+    /// water) sets the dispersion `ω² = g k tanh(k d)` and the finite-depth profiles.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, density = 1025.0, current = None, gravity = 9.81))]
+    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
     #[pyo3(
-        text_signature = "(hs, tp, gamma=3.3, direction=0.0, spreading=None, components=32, seed=0, *, density=1025.0, current=None, gravity=9.81)"
+        text_signature = "(hs, tp, gamma=3.3, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\")"
     )]
     #[allow(clippy::too_many_arguments)]
     fn jonswap(
@@ -405,18 +519,22 @@ impl Sea {
         spreading: Option<f64>,
         components: NonNegative,
         seed: NonNegative,
+        depth: Option<f64>,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
+        pressure: &str,
     ) -> PyResult<Self> {
-        Self::build(SeaState::jonswap(hs, tp, gamma), direction, spreading, components, seed, density, current, gravity)
+        let state = SeaState::jonswap(hs, tp, gamma);
+        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure)
     }
 
-    /// A Pierson–Moskowitz sea (fully developed): `hs` (m), `tp` (s).
+    /// A Pierson–Moskowitz sea (fully developed): `hs` (m), `tp` (s); the other arguments
+    /// as in `jonswap`.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, density = 1025.0, current = None, gravity = 9.81))]
+    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
     #[pyo3(
-        text_signature = "(hs, tp, direction=0.0, spreading=None, components=32, seed=0, *, density=1025.0, current=None, gravity=9.81)"
+        text_signature = "(hs, tp, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\")"
     )]
     #[allow(clippy::too_many_arguments)]
     fn pierson_moskowitz(
@@ -426,20 +544,29 @@ impl Sea {
         spreading: Option<f64>,
         components: NonNegative,
         seed: NonNegative,
+        depth: Option<f64>,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
+        pressure: &str,
     ) -> PyResult<Self> {
-        Self::build(
-            SeaState::pierson_moskowitz(hs, tp),
-            direction,
-            spreading,
-            components,
-            seed,
-            density,
-            current,
-            gravity,
-        )
+        let state = SeaState::pierson_moskowitz(hs, tp);
+        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure)
+    }
+
+    /// The pressure model: `"linear"` or `"surface"`.
+    #[getter]
+    fn pressure(&self) -> &'static str {
+        self.0.pressure_name()
+    }
+
+    /// The water depth below the mean level, m (None: deep water).
+    #[getter]
+    fn depth(&self) -> Option<f64> {
+        match &self.0.spec.kind {
+            WaterKind::Sea { state, .. } => state.depth,
+            _ => None,
+        }
     }
 
     /// The sampled components as an `(n, 4)` array: amplitude (m), wavenumber (rad/m),
@@ -464,11 +591,13 @@ pub struct HeightField(pub Water);
 #[pymethods]
 impl HeightField {
     #[new]
-    #[pyo3(signature = (heights, origin, spacing, *, edge = "error", density = 1025.0, current = None))]
+    #[pyo3(signature = (heights, origin, spacing, *, velocities = None, edge = "error", density = 1025.0, current = None))]
+    #[allow(clippy::too_many_arguments)]
     fn py_new(
         heights: &Bound<'_, PyAny>,
         origin: &Bound<'_, PyAny>,
         spacing: f64,
+        velocities: Option<&Bound<'_, PyAny>>,
         edge: &str,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
@@ -477,18 +606,57 @@ impl HeightField {
         if shape.len() != 2 || shape[0] < 2 || shape[1] < 2 {
             return Err(argument(format!("heights: expected shape (nx, nz) with nx, nz ≥ 2, got {shape:?}")));
         }
-        let (o, oshape) = floats(origin, "origin")?;
-        if oshape != [2] {
-            return Err(argument(format!("origin: expected shape (2,) as (x0, z0), got {oshape:?}")));
-        }
+        let origin = grid_origin(origin)?;
+        let velocities = velocities.map(|v| grid_velocities(v, (shape[0], shape[1]))).transpose()?;
         let clamp = match edge {
             "error" => false,
             "clamp" => true,
             other => return Err(argument(format!("edge: expected 'error' or 'clamp', got {other:?}"))),
         };
-        let kind = WaterKind::Grid { nx: shape[0], nz: shape[1], origin: [o[0], o[1]], spacing, heights: data, clamp };
+        let kind = WaterKind::Grid { nx: shape[0], nz: shape[1], origin, spacing, heights: data, velocities, clamp };
         Ok(Self(Water::new(kind, density, current, 9.81)?))
     }
+
+    /// The node velocities, `(nx, nz, 3)` m/s, or None (still water under the grid).
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+        let WaterKind::Grid { nx, nz, velocities, .. } = &self.0.spec.kind else { unreachable!("a grid") };
+        velocities.as_ref().map(|v| v.to_pyarray(py).reshape(vec![*nx, *nz, 3])).transpose()
+    }
+
+    /// The node heights, `(nx, nz)` m.
+    #[getter]
+    fn heights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let WaterKind::Grid { nx, nz, heights, .. } = &self.0.spec.kind else { unreachable!("a grid") };
+        heights.to_pyarray(py).reshape(vec![*nx, *nz])
+    }
+
+    /// The grid's origin `(x0, z0)`, m.
+    #[getter]
+    fn origin(&self) -> (f64, f64) {
+        let WaterKind::Grid { origin, .. } = &self.0.spec.kind else { unreachable!("a grid") };
+        (origin[0], origin[1])
+    }
+}
+
+/// A grid origin, `(x0, z0)`.
+pub fn grid_origin(origin: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
+    let (o, oshape) = floats(origin, "origin")?;
+    if oshape != [2] {
+        return Err(argument(format!("origin: expected shape (2,) as (x0, z0), got {oshape:?}")));
+    }
+    Ok([o[0], o[1]])
+}
+
+/// Node velocities of an `(nx, nz)` grid: an `(nx, nz, 3)` array, m/s.
+pub fn grid_velocities(velocities: &Bound<'_, PyAny>, (nx, nz): (usize, usize)) -> PyResult<Vec<f64>> {
+    let (v, shape) = floats(velocities, "velocities")?;
+    if shape != [nx, nz, 3] {
+        return Err(argument(format!(
+            "velocities: expected shape ({nx}, {nz}, 3), one world-frame velocity (m/s) per node, got {shape:?}"
+        )));
+    }
+    Ok(v)
 }
 water_methods!(HeightField);
 

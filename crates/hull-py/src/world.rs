@@ -382,10 +382,74 @@ impl World {
         self.floating.time() as f64
     }
 
-    /// The water.
+    /// The water. Assigning another (any water class) takes effect from the next step; the
+    /// bodies keep their slamming history and radiation coefficients.
     #[getter]
     fn water(&self, py: Python<'_>) -> Py<PyAny> {
         self.water_object.clone_ref(py)
+    }
+
+    #[setter]
+    fn set_water(&mut self, water: &Bound<'_, PyAny>) -> PyResult<()> {
+        let spec = water_of(water)?.spec.clone();
+        self.surface = spec.build::<f32>().map_err(water_err)?;
+        self.floating.fluid.density = spec.density as f32;
+        self.water_object = water.clone().unbind();
+        Ok(())
+    }
+
+    /// Refills the world's height field in place between steps, and moves it: `heights`
+    /// `(nx, nz)` m (the grid's shape), `origin` `(x0, z0)` m (unchanged if None),
+    /// `velocities` `(nx, nz, 3)` m/s (only for a grid made with velocities; unchanged if
+    /// None). The boat-following window of the seed's WaterController: fill it around the
+    /// boat from your own ocean each step. Costs one pass over the nodes; `world.water` is
+    /// then a HeightField with the new values.
+    #[pyo3(signature = (heights, *, origin = None, velocities = None))]
+    fn update_height_field(
+        &mut self,
+        py: Python<'_>,
+        heights: &Bound<'_, PyAny>,
+        origin: Option<&Bound<'_, PyAny>>,
+        velocities: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let mut spec = water_of(self.water_object.bind(py))?.spec.clone();
+        let crate::water::WaterKind::Grid {
+            nx,
+            nz,
+            origin: grid_origin,
+            heights: grid_heights,
+            velocities: grid_v,
+            ..
+        } = &mut spec.kind
+        else {
+            return Err(argument(
+                "update_height_field: the world's water is not a HeightField; assign one with `world.water = HeightField(...)`",
+            ));
+        };
+        let (data, shape) = floats(heights, "heights")?;
+        if shape != [*nx, *nz] {
+            return Err(argument(format!("heights: expected the grid's shape ({nx}, {nz}), got {shape:?}")));
+        }
+        if let Some(v) = velocities {
+            let Some(slot) = grid_v.as_mut() else {
+                return Err(argument(
+                    "velocities: this HeightField holds no velocities; build it with `velocities=` to move its water",
+                ));
+            };
+            *slot = crate::water::grid_velocities(v, (*nx, *nz))?;
+        }
+        if let Some(o) = origin {
+            *grid_origin = crate::water::grid_origin(o)?;
+        }
+        *grid_heights = data;
+        // The f64 copy (what `world.water` answers) and the world's f32 grid, in place.
+        let water = Water::from_spec(spec.clone())?;
+        let grid = self.surface.grid_mut().expect("the world's surface is built from its water");
+        let crate::water::WaterKind::Grid { origin, heights, velocities, .. } = &spec.kind else { unreachable!() };
+        grid.set_origin([origin[0] as f32, origin[1] as f32]).map_err(water_err)?;
+        crate::water::fill_grid(grid, heights, velocities.as_deref()).map_err(water_err)?;
+        self.water_object = Py::new(py, crate::water::HeightField(water))?.into_any();
+        Ok(())
     }
 
     /// The time step, s.

@@ -1,4 +1,5 @@
-//! A 10 m boat with an engine and a rudder in a JONSWAP sea (Hs 1 m, Tp 5 s). Full throttle,
+//! A 10 m boat with an engine and a rudder in a JONSWAP sea (Hs 1 m, Tp 5 s), pushed by linear
+//! theory's incident-wave pressure (the default, decaying with depth). Full throttle,
 //! then the rudder over at 60 s. Prints speed, heel, pitch, heading and the largest
 //! slamming force of each 5 s over time.
 //!
@@ -20,7 +21,10 @@ fn main() {
     let sea =
         SeaState::jonswap(1.0, 5.0, 3.3).with_spreading(10.0).with_direction(0.6).with_seed(1).airy::<f32>(16).unwrap();
     floating.get_mut(handle).unwrap().thrusters[0].throttle = 1.0;
-    println!("A 10 m boat, full throttle in a JONSWAP sea (Hs 1 m, Tp 5 s); rudder 20° over at 60 s\n");
+    println!(
+        "A 10 m boat, full throttle in a JONSWAP sea (Hs 1 m, Tp 5 s, {:?} wave pressure); rudder 20° over at 60 s\n",
+        sea.pressure()
+    );
     println!(
         "{:>6}  {:>9}  {:>9}  {:>9}  {:>10}  {:>10}  {:>11}",
         "t s", "speed m/s", "heel deg", "pitch deg", "heading", "wetted m²", "max slam N"

@@ -15,9 +15,39 @@
 
 use nalgebra::{Point3, Vector2, Vector3};
 
-use super::{WaterSurface, require};
+use super::{QUERY_LANES, WaterSurface, WavePressure, require};
 use crate::Real;
 use crate::error::WaterError;
+
+/// The wavenumber `k` (rad/m) of a linear wave of angular frequency `omega` (rad/s) in water
+/// of `depth` (m; `None`: deep water, `k = ω²/g`) under `gravity` (m/s²): the root of the
+/// dispersion relation `ω² = g k tanh(k d)`.
+///
+/// Newton's method on `f(k) = g k tanh(k d) − ω²` from the shallow/deep blend
+/// `k₀ = k_∞ / √tanh(k_∞ d)` (`k_∞ = ω²/g`; exact in both limits); `f` is increasing and
+/// convex in `k`, so after the first step the iterates decrease monotonically to the root. Stops when a step changes `k` by less than `4 ε k` (at most 50 steps;
+/// about 3 in practice). Non-positive or non-finite inputs give NaN or 0 (the callers check).
+pub fn dispersion_wavenumber(omega: f64, depth: Option<f64>, gravity: f64) -> f64 {
+    use nalgebra::ComplexField as F;
+    let deep = omega * omega / gravity;
+    let Some(d) = depth else { return deep };
+    if deep * d >= 18.0 || deep.is_nan() || d.is_nan() {
+        // tanh(k d) = 1 to rounding: deep water (also catches NaN inputs).
+        return deep;
+    }
+    let mut k = deep / F::sqrt(F::tanh(deep * d));
+    for _ in 0..50 {
+        let t = F::tanh(k * d);
+        let f = gravity * k * t - omega * omega;
+        let slope = gravity * (t + k * d * (1.0 - t * t));
+        let step = f / slope;
+        k -= step;
+        if F::abs(step) <= 4.0 * f64::EPSILON * k || step.is_nan() {
+            break;
+        }
+    }
+    k
+}
 
 /// One linear wave component. Build it with [`WaveComponent::new`], which applies the
 /// dispersion relation.
@@ -120,6 +150,7 @@ pub struct AiryWaves<T, S> {
     components: S,
     mean_level: T,
     depth: Option<T>,
+    pressure: WavePressure,
 }
 
 /// Above this `k D` the finite-depth profile equals the deep-water one to f64 rounding
@@ -136,7 +167,18 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
             require(d.is_finite() && d > T::zero(), "depth", "must be finite and positive")?;
         }
         require_valid_components(components.as_ref())?;
-        Ok(Self { components, mean_level, depth })
+        Ok(Self { components, mean_level, depth, pressure: WavePressure::Linear })
+    }
+
+    /// Sets the pressure model ([`WavePressure`]; linear theory's by default).
+    pub fn with_pressure(mut self, pressure: WavePressure) -> Self {
+        self.pressure = pressure;
+        self
+    }
+
+    /// The pressure model.
+    pub fn pressure(&self) -> WavePressure {
+        self.pressure
     }
 
     /// The components.
@@ -198,6 +240,81 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
     #[inline]
     fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
         self.orbital_velocity(point, height, time)
+    }
+
+    /// Linear theory's pressure under the surface (with [`WavePressure::Linear`]): the
+    /// height `h = y − η` becomes `h + Σ aᵢ cos θᵢ (1 − Zᵢ(ζ))`, the head of
+    /// `p = ρ g (−y + Σ aᵢ Zᵢ(ζ) cos θᵢ)` (see [`WavePressure`]).
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        if self.pressure == WavePressure::SurfaceFollowing {
+            return Ok(());
+        }
+        // Only the lanes under water: above it the head is the height. (The cosine and the
+        // exponential are calls, not vector code, so skipping a lane saves them.)
+        for l in 0..QUERY_LANES {
+            if heads[l] >= T::zero() || !heads[l].is_finite() {
+                continue;
+            }
+            // η − mean = (y − mean) − (y − η).
+            let eta = (y[l] - self.mean_level) - heads[l];
+            let zeta = stretched_depth(heads[l], eta, self.depth);
+            let mut correction = T::zero();
+            for c in self.components.as_ref() {
+                let theta = c.phase_at(x[l], z[l], time);
+                correction += c.amplitude * theta.cos() * DecayProfile::new(c, self.depth).deficit(zeta);
+            }
+            heads[l] = (heads[l] + correction).min(T::zero());
+        }
+        Ok(())
+    }
+}
+
+/// The Wheeler-stretched depth `ζ ∈ [−D, 0]` of a point `height` (m) above a surface `eta`
+/// (m, above the mean level): `D (y − η)/(D + η)` over depth `D`, `y − η` in deep water,
+/// and 0 at and above the surface.
+#[inline(always)]
+pub(crate) fn stretched_depth<T: Real>(height: T, eta: T, depth: Option<T>) -> T {
+    let under = height.min(T::zero());
+    match depth {
+        None => under,
+        Some(d) => {
+            let column = (d + eta).max(T::default_epsilon() * d);
+            (d * under / column).max(-d)
+        }
+    }
+}
+
+/// A component's vertical profile of the pressure, `Z(ζ)`, through its deficit `1 − Z(ζ)`.
+#[derive(Clone, Copy)]
+pub(crate) struct DecayProfile<T> {
+    k: T,
+    /// `Some((D, cosh(k D)))` over finite depth, `None` in deep water or when `k D` is so
+    /// large that the profiles agree to rounding.
+    finite: Option<(T, T)>,
+}
+
+impl<T: Real> DecayProfile<T> {
+    #[inline(always)]
+    pub(crate) fn new(c: &WaveComponent<T>, depth: Option<T>) -> Self {
+        let k = c.wavenumber;
+        let finite = depth.filter(|&d| (k * d).to_f64() <= DEEP_KD).map(|d| (d, (k * d).cosh()));
+        Self { k, finite }
+    }
+
+    /// `1 − Z(ζ)` for `ζ ≤ 0`: `−expm1(k ζ)` in deep water, `1 − cosh(k(ζ + D))/cosh(k D)`.
+    #[inline(always)]
+    pub(crate) fn deficit(&self, zeta: T) -> T {
+        match self.finite {
+            None => -(self.k * zeta).exp_m1(),
+            Some((d, cosh_kd)) => T::one() - (self.k * (zeta + d)).cosh() / cosh_kd,
+        }
     }
 }
 

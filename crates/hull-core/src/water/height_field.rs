@@ -15,6 +15,20 @@
 //! A query outside the grid is an error ([`EdgePolicy::Error`], the default) or, with
 //! [`EdgePolicy::Clamp`], takes the height at the nearest point of the grid's edge. It is
 //! never a silent zero.
+//!
+//! **Water velocity.** A grid made with [`HeightField::with_velocity`] (or
+//! `allocate_with_velocity`) also holds a velocity per node (m/s, world frame), interpolated
+//! on the same triangles as the heights, which every relative-velocity term (drag, slamming,
+//! damping) uses: a swell from an FFT ocean or a game's wave system then moves the water the
+//! hull meets, not only its surface. The grid knows no wavelength to decay the velocity with,
+//! so a point under water gets the velocity of the surface above it. Without it the water
+//! under the grid is still. Grids carry the surface-following pressure (they know heights,
+//! not wave components).
+//!
+//! **Moving and refilling** between steps costs only what is written: [`HeightField::set_origin`]
+//! moves it, [`HeightField::heights_mut`] and [`HeightField::velocities_mut`] refill it in
+//! place and [`HeightField::update_planes`] recomputes the planes (one pass over the cells);
+//! [`HeightField::follow`] does all of it from another surface.
 
 use nalgebra::{Point3, Vector3};
 
@@ -48,6 +62,8 @@ pub struct HeightField<T, S> {
     /// [`WaterSurface::elevation_bounds`] of the planes, from the node heights at the last
     /// [`HeightField::update_planes`] (`None` if one of them was not finite).
     bounds: Option<(T, T)>,
+    /// Whether the storage holds a velocity per node after the planes.
+    velocity: bool,
     storage: S,
 }
 
@@ -58,6 +74,28 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
     pub const fn storage_len(nx: usize, nz: usize) -> usize {
         let cells = nx.saturating_sub(1).saturating_mul(nz.saturating_sub(1));
         nx.saturating_mul(nz).saturating_add(cells.saturating_mul(6))
+    }
+
+    /// Scalars of storage an `nx × nz` grid with a velocity per node needs:
+    /// [`Self::storage_len`] and `3 nx nz` velocity components.
+    pub const fn storage_len_with_velocity(nx: usize, nz: usize) -> usize {
+        Self::storage_len(nx, nz).saturating_add(nx.saturating_mul(nz).saturating_mul(3))
+    }
+
+    /// A grid as [`HeightField::new`] with a velocity per node (m/s, world frame), stored
+    /// after the planes: `storage` needs [`Self::storage_len_with_velocity`] scalars, the
+    /// velocities at `storage[storage_len(nx, nz)..]`, three per node, x-major
+    /// ([`HeightField::velocities`]). Errors as `new`, and when a velocity is not finite.
+    pub fn with_velocity(nx: usize, nz: usize, origin: [T; 2], spacing: T, storage: S) -> Result<Self, WaterError> {
+        let needed = Self::storage_len_with_velocity(nx, nz);
+        let got = storage.as_ref().len();
+        if nx >= 2 && nz >= 2 && got < needed {
+            return Err(WaterError::BufferTooSmall { needed, got });
+        }
+        let mut field = Self::new(nx, nz, origin, spacing, storage)?;
+        field.velocity = true;
+        field.update_planes()?;
+        Ok(field)
     }
 
     /// A grid of `nx × nz` nodes (at least 2 × 2) with `origin = (x₀, z₀)` (m) and `spacing`
@@ -79,8 +117,17 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         }
         let inverse_spacing = T::one() / spacing;
         require(inverse_spacing.is_finite(), "spacing", "too small: its inverse overflows")?;
-        let mut field =
-            Self { nx, nz, origin, spacing, inverse_spacing, edge: EdgePolicy::Error, bounds: None, storage };
+        let mut field = Self {
+            nx,
+            nz,
+            origin,
+            spacing,
+            inverse_spacing,
+            edge: EdgePolicy::Error,
+            bounds: None,
+            velocity: false,
+            storage,
+        };
         field.update_planes()?;
         Ok(field)
     }
@@ -115,6 +162,14 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
     pub fn heights_mut(&mut self) -> &mut [T] {
         let n = self.nx * self.nz;
         &mut self.storage.as_mut()[..n]
+    }
+
+    /// The node velocities for editing (see [`HeightField::velocities`]); call
+    /// [`HeightField::update_planes`] afterwards, which checks them.
+    pub fn velocities_mut(&mut self) -> Option<&mut [T]> {
+        let start = Self::storage_len(self.nx, self.nz);
+        let n = 3 * self.nx * self.nz;
+        self.velocity.then(|| &mut self.storage.as_mut()[start..start + n])
     }
 
     /// Moves the grid (m); call [`HeightField::fill`] or edit the heights afterwards.
@@ -154,7 +209,17 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
             let (lo, hi) = heights.iter().fold((heights[0], heights[0]), |(lo, hi), &h| (lo.min(h), hi.max(h)));
             super::widen_for_rounding(lo, hi, T::lit(2.0) * lo.abs().max(hi.abs()), 5)
         });
-        require(valid, "heights", "every node height must be finite (and below an eighth of the scalar's maximum)")
+        require(valid, "heights", "every node height must be finite (and below an eighth of the scalar's maximum)")?;
+        if let Some(velocities) = self.velocities() {
+            // Interpolated like the heights: the same bound keeps them finite.
+            let valid = velocities.iter().all(|u| u.is_finite() && u.abs() <= limit);
+            require(
+                valid,
+                "velocities",
+                "every node velocity must be finite (and below an eighth of the scalar's maximum)",
+            )?;
+        }
+        Ok(())
     }
 
     /// Sets every node height to `height(x, z)` and updates the planes.
@@ -179,18 +244,70 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         let snap = |v: T| (v / self.spacing).round() * self.spacing;
         self.origin = [snap(x - half_x), snap(z - half_z)];
         let mut error = None;
-        self.fill(|px, pz| match source.elevation(px, pz, time) {
-            Ok(h) => h,
-            Err(e) => {
-                error.get_or_insert(e);
-                T::zero()
+        let (nx, nz, [x0, z0], s) = (self.nx, self.nz, self.origin, self.spacing);
+        let (heights, rest) = self.storage.as_mut().split_at_mut(nx * nz);
+        let start = Self::storage_len(nx, nz) - nx * nz;
+        let mut velocities = self.velocity.then(|| &mut rest[start..start + 3 * nx * nz]);
+        for i in 0..nx {
+            for j in 0..nz {
+                let (px, pz) = (x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64));
+                let node = i * nz + j;
+                heights[node] = match source.elevation(px, pz, time) {
+                    Ok(h) => h,
+                    Err(e) => {
+                        error.get_or_insert(e);
+                        T::zero()
+                    }
+                };
+                if let Some(v) = velocities.as_mut() {
+                    // The velocity of the water at the surface point.
+                    let u = source.velocity(&Point3::new(px, heights[node], pz), time);
+                    v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
+                }
             }
-        })?;
-        error.map_or(Ok(()), Err)
+        }
+        if let Some(e) = error {
+            self.update_planes().ok();
+            return Err(e);
+        }
+        self.update_planes()
+    }
+
+    /// Sets every node velocity to `velocity(x, z)` (m/s) and updates the planes; an error
+    /// for a grid without velocities.
+    pub fn fill_velocity(&mut self, mut velocity: impl FnMut(T, T) -> Vector3<T>) -> Result<(), WaterError> {
+        let (nx, nz, [x0, z0], s) = (self.nx, self.nz, self.origin, self.spacing);
+        let Some(v) = self.velocities_mut() else {
+            return Err(WaterError::InvalidParameter {
+                name: "velocities",
+                reason: "this grid holds no velocities: build it with HeightField::with_velocity",
+            });
+        };
+        for i in 0..nx {
+            for j in 0..nz {
+                let u = velocity(x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64));
+                let node = i * nz + j;
+                v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
+            }
+        }
+        self.update_planes()
     }
 }
 
 impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
+    /// Whether the grid holds a water velocity per node ([`HeightField::with_velocity`]).
+    pub fn has_velocity(&self) -> bool {
+        self.velocity
+    }
+
+    /// The node velocities (m/s, world frame), three per node in the heights' order
+    /// (`velocities[3 (i · n_z + j) + c]`); `None` for a grid without them.
+    pub fn velocities(&self) -> Option<&[T]> {
+        let cells = (self.nx - 1) * (self.nz - 1);
+        let start = self.nx * self.nz + 6 * cells;
+        self.velocity.then(|| &self.storage.as_ref()[start..start + 3 * self.nx * self.nz])
+    }
+
     /// The grid's constants, read once per batch of queries.
     #[inline(always)]
     fn lookup(&self) -> GridLookup<'_, T> {
@@ -215,6 +332,29 @@ impl<T: Real, S: AsRef<[T]>> HeightField<T, S> {
     #[inline(always)]
     fn query(&self, x: T, z: T) -> Result<T, WaterError> {
         self.lookup().query(x, z)
+    }
+
+    /// The node velocities interpolated at `(x, z)` on the heights' triangles, clamped to the
+    /// grid's edge (a point outside has already failed the elevation query, or clamps);
+    /// zero for a grid without velocities or a non-finite point.
+    fn interpolated_velocity(&self, x: T, z: T) -> Vector3<T> {
+        let Some(v) = self.velocities() else { return Vector3::zeros() };
+        if !(x.is_finite() && z.is_finite()) {
+            return Vector3::zeros();
+        }
+        let (max_u, max_v) = (T::lit((self.nx - 1) as f64), T::lit((self.nz - 1) as f64));
+        let fx = ((x - self.origin[0]) * self.inverse_spacing).max(T::zero()).min(max_u);
+        let fz = ((z - self.origin[1]) * self.inverse_spacing).max(T::zero()).min(max_v);
+        let i = (fx.to_f64() as usize).min(self.nx - 2);
+        let j = (fz.to_f64() as usize).min(self.nz - 2);
+        let (u, w) = (fx - T::lit(i as f64), fz - T::lit(j as f64));
+        let node = |a: usize, b: usize| {
+            let k = 3 * (a * self.nz + b);
+            Vector3::new(v[k], v[k + 1], v[k + 2])
+        };
+        let (v00, v10, v01, v11) = (node(i, j), node(i + 1, j), node(i, j + 1), node(i + 1, j + 1));
+        // The triangles of the heights' planes: corners 00, 10, 11 for u ≥ v, else 00, 11, 01.
+        if u >= w { v00 + (v10 - v00) * u + (v11 - v10) * w } else { v00 + (v11 - v01) * u + (v01 - v00) * w }
     }
 }
 
@@ -372,10 +512,18 @@ impl<T: Real, S: AsRef<[T]>> WaterSurface<T> for HeightField<T, S> {
         self.lookup().query_eight(x, z, out)
     }
 
-    /// The grid carries no velocity: still water under a moving surface.
+    /// The interpolated node velocity ([`HeightField::with_velocity`]) at every depth; zero
+    /// for a grid without velocities.
+    #[inline]
+    fn velocity(&self, point: &Point3<T>, _time: T) -> Vector3<T> {
+        self.interpolated_velocity(point.x, point.z)
+    }
+
+    /// Without velocities the grid is still water under a moving surface (`Some(0)`: the
+    /// solver skips the per-vertex query); with them, `None`.
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
-        Some(Vector3::zeros())
+        (!self.velocity).then(Vector3::zeros)
     }
 
     /// The lowest and highest node heights at the last [`HeightField::update_planes`]
@@ -394,6 +542,23 @@ impl<T: Real> HeightField<T, alloc::vec::Vec<T>> {
         require(nx >= 2 && nz >= 2, "shape", "the grid needs at least 2 × 2 nodes")?;
         require(Self::storage_len(nx, nz) < usize::MAX / 2, "shape", "grid too large to store")?;
         Self::new(nx, nz, origin, spacing, alloc::vec![level; Self::storage_len(nx, nz)])
+    }
+
+    /// A grid with its own storage and a velocity per node ([`HeightField::with_velocity`]):
+    /// every node at `level` (m), the water at rest.
+    pub fn allocate_with_velocity(
+        nx: usize,
+        nz: usize,
+        origin: [T; 2],
+        spacing: T,
+        level: T,
+    ) -> Result<Self, WaterError> {
+        require(nx >= 2 && nz >= 2, "shape", "the grid needs at least 2 × 2 nodes")?;
+        let len = Self::storage_len_with_velocity(nx, nz);
+        require(len < usize::MAX / 2, "shape", "grid too large to store")?;
+        let mut storage = alloc::vec![level; len];
+        storage[Self::storage_len(nx, nz)..].fill(T::zero());
+        Self::with_velocity(nx, nz, origin, spacing, storage)
     }
 }
 

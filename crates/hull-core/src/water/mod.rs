@@ -23,9 +23,10 @@ mod gerstner;
 mod height_field;
 mod spectrum;
 
-pub use airy::{AiryWaves, WaveComponent};
+pub use airy::{AiryWaves, WaveComponent, dispersion_wavenumber};
+
 pub use flat::FlatWater;
-pub use gerstner::GerstnerWaves;
+pub use gerstner::{GerstnerWaves, MAX_NEWTON_STEPS as GERSTNER_MAX_NEWTON_STEPS, MAX_SLOPE as GERSTNER_MAX_SLOPE};
 pub use height_field::{EdgePolicy, HeightField};
 pub use spectrum::{SeaState, Spectrum};
 
@@ -74,6 +75,53 @@ pub trait WaterSurface<T: Real> {
         self.elevations(&points, time, out)
     }
 
+    /// Turns heights above the surface into pressure heads, for the points given by
+    /// coordinate (world, m): on entry `heads[l] = y[l] − η(x[l], z[l], t)`, as the step
+    /// computed it from [`WaterSurface::elevation_lanes`]; on return, under the surface,
+    /// `heads[l] = −p/(ρ g)` with `p` the incident-wave pressure above the atmosphere's, and
+    /// above the surface the height unchanged.
+    ///
+    /// The step cuts each triangle where the head is zero and integrates `p = −ρ g h`
+    /// linearly over its pieces, so a head must be negative exactly under the surface
+    /// (`p > 0`), zero on it and the height above it. The default changes nothing: Kerner's
+    /// surface-following pressure `ρ g (η − y)` ([`WavePressure::SurfaceFollowing`]). Waves
+    /// that know their components override it with linear theory's pressure, which decays
+    /// with depth ([`WavePressure::Linear`], in `AiryWaves` and `GerstnerWaves`). A surface
+    /// that wraps another must forward this and [`WaterSurface::pressure_heads`], or the
+    /// wrapped waves' pressure falls back to the surface-following one.
+    #[inline]
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        let _ = (x, y, z, time, heads);
+        Ok(())
+    }
+
+    /// [`WaterSurface::pressure_head_lanes`] for a slice of world points (the step's last
+    /// few vertices): `heads[i]` holds `yᵢ − η` on entry. The default loops over the lanes
+    /// method eight at a time, padding with points above the surface.
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        if heads.len() < points.len() {
+            return Err(WaterError::BufferTooSmall { needed: points.len(), got: heads.len() });
+        }
+        for (chunk, out) in points.chunks(QUERY_LANES).zip(heads.chunks_mut(QUERY_LANES)) {
+            let (mut x, mut y, mut z) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
+            // Padding lanes: a point one metre above the surface, which every head leaves alone.
+            let mut lanes = [T::one(); QUERY_LANES];
+            for (l, p) in chunk.iter().enumerate() {
+                (x[l], y[l], z[l], lanes[l]) = (p.x, p.y, p.z, out[l]);
+            }
+            self.pressure_head_lanes(&x, &y, &z, time, &mut lanes)?;
+            out[..chunk.len()].copy_from_slice(&lanes[..chunk.len()]);
+        }
+        Ok(())
+    }
+
     /// The velocity of the water at a world point at or under the surface, m/s: the
     /// current plus the waves' orbital velocity. Zero by default (still water).
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
@@ -84,7 +132,8 @@ pub trait WaterSurface<T: Real> {
     /// The velocity at `point` (m/s), which lies `height` (m) above the surface there
     /// (`y − η(x, z, t)`, negative under water) as the solver computed it from
     /// [`WaterSurface::elevations`] the same step, so that a surface whose velocity depends
-    /// on the depth need not evaluate the elevation again. Must equal
+    /// on the depth need not evaluate the elevation again (the height, not the pressure head
+    /// of [`WaterSurface::pressure_head_lanes`]). Must equal
     /// [`WaterSurface::velocity`] at that point, which the default calls.
     ///
     /// The solver calls it for the vertices of the hull triangles that have a vertex under
@@ -150,6 +199,21 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
         (**self).elevation_lanes(x, z, time, out)
     }
     #[inline]
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        (**self).pressure_head_lanes(x, y, z, time, heads)
+    }
+    #[inline]
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        (**self).pressure_heads(points, time, heads)
+    }
+    #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         (**self).velocity(point, time)
     }
@@ -211,6 +275,21 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
         self.water.elevation_lanes(x, z, time, out)
     }
     #[inline]
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.water.pressure_head_lanes(x, y, z, time, heads)
+    }
+    #[inline]
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        self.water.pressure_heads(points, time, heads)
+    }
+    #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.water.velocity(point, time) + self.current
     }
@@ -230,6 +309,29 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     fn elevation_bounds(&self) -> Option<(T, T)> {
         self.water.elevation_bounds()
     }
+}
+
+/// The pressure under waves that know their components ([`AiryWaves`], [`GerstnerWaves`],
+/// and so a [`SeaState`]'s).
+///
+/// With `y` relative to the mean level and the surface `η = Σ aᵢ cos θᵢ`:
+/// - [`WavePressure::Linear`] (the default): linear theory's incident-wave pressure,
+///   `p = ρ g (−y + Σ aᵢ Zᵢ(ζ) cos θᵢ)`, with `Zᵢ = e^{kᵢ ζ}` in deep water and
+///   `cosh(kᵢ(ζ + D))/cosh(kᵢ D)` over depth `D`, and `ζ` Wheeler-stretched (`ζ = D (y − η)/(D + η)`;
+///   deep water `ζ = y − η`) so that `p = 0` on the instantaneous surface. Under the
+///   surface `p` is clamped at 0 from below (no suction where linear theory, past its
+///   steepness, would give `p < 0`).
+/// - [`WavePressure::SurfaceFollowing`]: Kerner's `p = ρ g (η − y)`, hydrostatic under the
+///   local surface at every depth: right in long waves, `e^{k T}` too strong at draft `T`.
+///
+/// Both are zero on the surface, so the waterline and the cut are the same.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum WavePressure {
+    /// Linear incident-wave (Froude–Krylov) pressure, decaying with depth.
+    #[default]
+    Linear,
+    /// Hydrostatic under the local surface (Kerner's model; what height fields use).
+    SurfaceFollowing,
 }
 
 /// Checks a water parameter: `Err(InvalidParameter)` unless `ok`.

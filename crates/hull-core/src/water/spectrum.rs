@@ -20,7 +20,7 @@
 
 use nalgebra::ComplexField;
 
-use super::{WaveComponent, require};
+use super::{WaveComponent, dispersion_wavenumber, require};
 use crate::Real;
 use crate::error::WaterError;
 
@@ -95,6 +95,10 @@ pub struct SeaState {
     pub mean_level: f64,
     /// Gravity, m/s², for the dispersion relation.
     pub gravity: f64,
+    /// Water depth below the mean level, m; `None` (the default) for deep water. The
+    /// components' wavenumbers solve `ω² = g k tanh(k d)` ([`dispersion_wavenumber`]), and
+    /// the Airy waves built from them use the finite-depth velocity and pressure profiles.
+    pub depth: Option<f64>,
 }
 
 /// Sample points of the numerical energy integral over the band.
@@ -115,7 +119,7 @@ impl SeaState {
     }
 
     fn from_spectrum(spectrum: Spectrum) -> Self {
-        Self { spectrum, direction: 0.0, spreading: None, seed: 0, mean_level: 0.0, gravity: 9.81 }
+        Self { spectrum, direction: 0.0, spreading: None, seed: 0, mean_level: 0.0, gravity: 9.81, depth: None }
     }
 
     /// Sets the mean direction of travel (rad from +X towards +Z).
@@ -127,6 +131,12 @@ impl SeaState {
     /// Sets the cos-2s spreading exponent `s` (short-crested sea).
     pub fn with_spreading(mut self, s: f64) -> Self {
         self.spreading = Some(s);
+        self
+    }
+
+    /// Sets the water depth below the mean level (m): finite-depth dispersion and profiles.
+    pub fn with_depth(mut self, depth: f64) -> Self {
+        self.depth = Some(depth);
         self
     }
 
@@ -154,6 +164,9 @@ impl SeaState {
         }
         require(self.mean_level.is_finite(), "mean_level", "must be finite")?;
         require(self.gravity.is_finite() && self.gravity > 0.0, "gravity", "must be finite and positive")?;
+        if let Some(d) = self.depth {
+            require(d.is_finite() && d > 0.0, "depth", "must be finite and positive (None for deep water)")?;
+        }
         Ok(())
     }
 
@@ -162,7 +175,7 @@ impl SeaState {
     /// is an error rather than an attempt to allocate gigabytes.
     pub const MAX_COMPONENTS: usize = 65_536;
 
-    /// Fills `out` with `out.len()` deep-water components sampled from this sea state (see
+    /// Fills `out` with `out.len()` components (for [`SeaState::depth`]) sampled from this sea state (see
     /// the module docs). Errors on invalid parameters or an empty `out`.
     pub fn sample_into<T: Real>(&self, out: &mut [WaveComponent<T>]) -> Result<(), WaterError> {
         self.validate()?;
@@ -200,7 +213,7 @@ impl SeaState {
             }
             let direction = self.direction + self.draw_spread(&mut rng);
             let phase = core::f64::consts::TAU * rng.next_f64();
-            let k_wave = omega * omega / self.gravity;
+            let k_wave = dispersion_wavenumber(omega, self.depth, self.gravity);
             *slot = WaveComponent {
                 amplitude: T::lit(if total > 0.0 { amplitude } else { 0.0 }),
                 wavenumber: T::lit(k_wave),
@@ -246,7 +259,7 @@ impl SeaState {
             n
         ];
         self.sample_into(&mut components)?;
-        super::AiryWaves::new(components, T::lit(self.mean_level), None)
+        super::AiryWaves::new(components, T::lit(self.mean_level), self.depth.map(T::lit))
     }
 }
 

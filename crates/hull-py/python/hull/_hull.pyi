@@ -1,7 +1,7 @@
 """The compiled core of hull (Rust: hull-core and hull-rapier). Import from ``hull``."""
 
 import os
-from typing import Any, Optional, Sequence, Union, final
+from typing import Any, Literal, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -130,7 +130,9 @@ class FlatWater:
 @final
 class AiryWaves:
     """A sum of linear (Airy) waves: per component amplitude (m), wavelength (m), direction of travel
-    (rad from +X towards +Z) and phase (rad); ``depth`` None for deep water."""
+    (rad from +X towards +Z) and phase (rad); ``depth`` None for deep water. ``pressure="linear"``
+    (the default) is linear theory's incident-wave pressure, decaying with depth; ``"surface"``
+    is hydrostatic under the local surface at every depth."""
 
     def __new__(
         cls,
@@ -144,6 +146,7 @@ class AiryWaves:
         density: float = 1025.0,
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
+        pressure: Literal["linear", "surface"] = "linear",
     ) -> "AiryWaves": ...
     def height(self, x: _ArrayLike, z: _ArrayLike, t: float = 0.0) -> Any:
         """The surface elevation eta(x, z, t), m, vectorised over arrays."""
@@ -158,6 +161,10 @@ class AiryWaves:
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
+    @property
+    def pressure(self) -> str:
+        """The pressure model: "linear" (linear theory's incident-wave pressure, decaying with depth)
+        or "surface" (hydrostatic under the local surface, Kerner's)."""
 
 @final
 class GerstnerWaves:
@@ -175,6 +182,7 @@ class GerstnerWaves:
         density: float = 1025.0,
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
+        pressure: Literal["linear", "surface"] = "linear",
     ) -> "GerstnerWaves": ...
     def height(self, x: _ArrayLike, z: _ArrayLike, t: float = 0.0) -> Any:
         """The surface elevation eta(x, z, t), m, vectorised over arrays."""
@@ -189,6 +197,10 @@ class GerstnerWaves:
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
+    @property
+    def pressure(self) -> str:
+        """The pressure model: "linear" (linear theory's incident-wave pressure, decaying with depth)
+        or "surface" (hydrostatic under the local surface, Kerner's)."""
 
 @final
 class Sea:
@@ -204,11 +216,14 @@ class Sea:
         components: int = 32,
         seed: int = 0,
         *,
+        depth: Optional[float] = None,
         density: float = 1025.0,
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
+        pressure: Literal["linear", "surface"] = "linear",
     ) -> "Sea":
-        """A JONSWAP sea: significant height ``hs`` (m), peak period ``tp`` (s), peak enhancement ``gamma``."""
+        """A JONSWAP sea: significant height ``hs`` (m), peak period ``tp`` (s), peak enhancement ``gamma``;
+        ``depth`` (m, None: deep water) gives the dispersion omega^2 = g k tanh(k d)."""
     @staticmethod
     def pierson_moskowitz(
         hs: float,
@@ -218,9 +233,11 @@ class Sea:
         components: int = 32,
         seed: int = 0,
         *,
+        depth: Optional[float] = None,
         density: float = 1025.0,
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
+        pressure: Literal["linear", "surface"] = "linear",
     ) -> "Sea":
         """A fully developed Pierson-Moskowitz sea."""
     @property
@@ -239,11 +256,21 @@ class Sea:
     @property
     def current(self) -> _Array:
         """Uniform current, world frame, m/s."""
+    @property
+    def pressure(self) -> str:
+        """The pressure model: "linear" (linear theory's incident-wave pressure, decaying with depth)
+        or "surface" (hydrostatic under the local surface, Kerner's)."""
+    @property
+    def depth(self) -> Optional[float]:
+        """The water depth below the mean level, m (None: deep water)."""
 
 @final
 class HeightField:
     """A caller-filled grid: ``heights[i, j]`` at ``(x0 + i*spacing, z0 + j*spacing)``; outside it a
-    query is an error (``edge="error"``) or takes the nearest edge height (``edge="clamp"``)."""
+    query is an error (``edge="error"``) or takes the nearest edge height (``edge="clamp"``).
+    ``velocities`` ``(nx, nz, 3)`` m/s moves the water under it (drag and slamming act relative to
+    it; a point under water gets the velocity of the surface above it); None: still water.
+    Its pressure is hydrostatic under the local surface (a grid knows no wave components)."""
 
     def __new__(
         cls,
@@ -251,6 +278,7 @@ class HeightField:
         origin: _ArrayLike,
         spacing: float,
         *,
+        velocities: Optional[_ArrayLike] = None,
         edge: str = "error",
         density: float = 1025.0,
         current: Optional[_ArrayLike] = None,
@@ -258,7 +286,16 @@ class HeightField:
     def height(self, x: _ArrayLike, z: _ArrayLike, t: float = 0.0) -> Any:
         """The surface elevation eta(x, z, t), m, vectorised over arrays."""
     def velocity(self, point: _ArrayLike, t: float = 0.0) -> _Array:
-        """The water's velocity at a world point (the current), m/s."""
+        """The water's velocity at a world point (the grid's plus the current), m/s."""
+    @property
+    def heights(self) -> _Array:
+        """``(nx, nz)`` node heights, m."""
+    @property
+    def velocities(self) -> Optional[_Array]:
+        """``(nx, nz, 3)`` node velocities, m/s, or None."""
+    @property
+    def origin(self) -> tuple[float, float]:
+        """``(x0, z0)``, m."""
     @property
     def density(self) -> float:
         """Water density, kg/m^3."""
@@ -512,6 +549,17 @@ class World:
     @property
     def dt(self) -> float: ...
     @property
-    def water(self) -> _Water: ...
+    def water(self) -> _Water:
+        """The water; assign another to change it from the next step."""
+    @water.setter
+    def water(self, water: _Water) -> None: ...
+    def update_height_field(
+        self,
+        heights: _ArrayLike,
+        *,
+        origin: Optional[_ArrayLike] = None,
+        velocities: Optional[_ArrayLike] = None,
+    ) -> None:
+        """Refills (and moves, with ``origin``) the world's HeightField in place between steps."""
     @property
     def bodies(self) -> list[Body]: ...
