@@ -277,3 +277,71 @@ fn a_surface_above_its_own_bounds_is_an_error() {
     // One pass: keeping the pieces trusts the bounds too, and says so the same way.
     assert_eq!(scratch.compute_with_pieces(&view, &StepInput::new(pose, &water).fluid(fluid)).unwrap_err(), e);
 }
+
+/// The waves' lanes give the point queries' values to the bit: `elevation_lanes` and
+/// `elevations` against `elevation`, `velocity_lanes` against `velocity_at` (deep and finite
+/// depth, with a current), `pressure_head_lanes` against `pressure_heads`, in f32 and f64,
+/// at phases within the polynomial code's range and beyond it (libm's).
+#[test]
+fn wave_lanes_give_the_point_queries_bits() {
+    fn check<T: Real>(scale: f64) {
+        let comps = |depth: Option<f64>| -> Vec<WaveComponent<T>> {
+            [(0.6, 14.0, 0.3, 0.0), (0.25, 6.0, 1.7, 1.0), (0.1, 3.0, -0.4, 2.5)]
+                .iter()
+                .map(|&(a, l, d, p)| {
+                    WaveComponent::new(T::lit(a), T::lit(l), T::lit(d), T::lit(p), depth.map(T::lit), T::lit(9.81))
+                        .unwrap()
+                })
+                .collect()
+        };
+        let deep = AiryWaves::new(comps(None), T::lit(0.1), None).unwrap();
+        let finite = AiryWaves::new(comps(Some(6.0)), T::lit(0.1), Some(T::lit(6.0))).unwrap();
+        let current = WithCurrent::new(deep.clone(), Vector3::new(T::lit(0.5), T::zero(), T::lit(-0.2)));
+        let mut rng = Rng(31);
+        for round in 0..200 {
+            let t = T::lit(rng.range(0.0, 30.0) * scale);
+            let p: [Point3<T>; QUERY_LANES] = core::array::from_fn(|_| {
+                Point3::new(
+                    T::lit(rng.range(-40.0, 40.0) * scale),
+                    T::lit(rng.range(-3.0, 1.0)),
+                    T::lit(rng.range(-40.0, 40.0) * scale),
+                )
+            });
+            let (x, y, z) = (p.map(|p| p.x), p.map(|p| p.y), p.map(|p| p.z));
+            for (name, water) in [("deep", &deep), ("finite", &finite)] {
+                let mut lanes = [T::zero(); QUERY_LANES];
+                water.elevation_lanes(&x, &z, t, &mut lanes).unwrap();
+                let mut batch = [T::zero(); QUERY_LANES];
+                water.elevations(&p, t, &mut batch).unwrap();
+                let heights: [T; QUERY_LANES] = core::array::from_fn(|l| p[l].y - lanes[l]);
+                for l in 0..QUERY_LANES {
+                    let one = water.elevation(x[l], z[l], t).unwrap();
+                    assert_eq!((lanes[l], batch[l]), (one, one), "{name} elevation, round {round}");
+                }
+                let mut u = [Vector3::zeros(); QUERY_LANES];
+                water.velocity_lanes(&x, &y, &z, &heights, t, &mut u);
+                for l in 0..QUERY_LANES {
+                    assert_eq!(u[l], water.velocity_at(&p[l], heights[l], t), "{name} velocity, round {round}");
+                }
+                let mut heads = heights;
+                water.pressure_head_lanes(&x, &y, &z, t, &mut heads).unwrap();
+                for l in 0..QUERY_LANES {
+                    let mut one = [heights[l]];
+                    water.pressure_heads(&p[l..=l], t, &mut one).unwrap();
+                    assert_eq!(heads[l], one[0], "{name} head, round {round}");
+                }
+            }
+            let heights: [T; QUERY_LANES] = core::array::from_fn(|l| p[l].y - deep.elevation(x[l], z[l], t).unwrap());
+            let mut u = [Vector3::zeros(); QUERY_LANES];
+            current.velocity_lanes(&x, &y, &z, &heights, t, &mut u);
+            for l in 0..QUERY_LANES {
+                assert_eq!(u[l], current.velocity_at(&p[l], heights[l], t));
+            }
+        }
+    }
+    // Ordinary phases, and positions and times large enough that some phases take libm's path.
+    check::<f64>(1.0);
+    check::<f32>(1.0);
+    check::<f64>(2.0e4);
+    check::<f32>(300.0);
+}

@@ -126,9 +126,19 @@ fuzz_target!(|data: &[u8]| {
             }
         }
         _ => {
-            let Ok(mut grid) = HeightField::<f64, Vec<f64>>::allocate(9, 9, [-4.0, -4.0], 1.0, 0.0) else { return };
+            // With or without a velocity per node (then every relative-velocity term reads it).
+            let grid = match input.bool() {
+                true => HeightField::<f64, Vec<f64>>::allocate_with_velocity(9, 9, [-4.0, -4.0], 1.0, 0.0),
+                false => HeightField::<f64, Vec<f64>>::allocate(9, 9, [-4.0, -4.0], 1.0, 0.0),
+            };
+            let Ok(mut grid) = grid else { return };
             for h in grid.heights_mut() {
                 *h = input.f64();
+            }
+            if let Some(velocities) = grid.velocities_mut() {
+                for u in velocities {
+                    *u = input.f64();
+                }
             }
             let _ = grid.update_planes();
             run(&mut input, &hull, &grid);

@@ -71,6 +71,7 @@ mod real;
 #[cfg(feature = "alloc")]
 pub mod shapes;
 pub mod step;
+mod trig;
 pub mod water;
 
 pub use clip::{SubmergedTriangle, TriangleCut, WaterlineSegment};

@@ -28,6 +28,33 @@ pub trait Real: RealField + Copy + sealed::Sealed {
 
     /// Converts an `i32` (exactly for `f64`, and for `f32` up to `2²⁴` in magnitude).
     fn of_i32(value: i32) -> Self;
+
+    /// The largest `|x|` whose `sin` and `cos` the polynomial code takes (`trig`): where the
+    /// quadrant number times the first part of `π/2` is still exact.
+    const FAST_TRIG_LIMIT: f64;
+
+    /// `π/2` in three parts for Cody–Waite reduction, the first two short enough that their
+    /// products with a quadrant number below the limit are exact.
+    const HALF_PI_PARTS: [f64; 3];
+
+    /// `ln 2` in two parts, the first short enough that its product with an exponent is exact.
+    const LN_2_PARTS: [f64; 2];
+
+    /// How many of fdlibm's `sin` and `cos` kernel coefficients this precision needs (`trig`:
+    /// the first term left out is below half an ulp on `[−π/4, π/4]`), and the degree of
+    /// `exp`'s Taylor polynomial on `[−ln 2/2, ln 2/2]`.
+    const SIN_TERMS: usize;
+    /// See [`Real::SIN_TERMS`].
+    const COS_TERMS: usize;
+    /// See [`Real::SIN_TERMS`].
+    const EXP_DEGREE: usize;
+
+    /// The nearest integer `n` to `x` (ties to even) for `|x| < 2²¹`, as a float, and
+    /// `n mod 4`, by adding and subtracting `1.5 · 2^p` (`p` the mantissa's bits); branch-free.
+    fn round_with_quadrant(self) -> (Self, u32);
+
+    /// `2ⁿ` for an integral `n` in `[−120, 120]`, from its exponent bits.
+    fn pow2i(n: Self) -> Self;
 }
 
 impl Real for f32 {
@@ -42,6 +69,27 @@ impl Real for f32 {
     fn of_i32(value: i32) -> Self {
         value as f32
     }
+
+    const FAST_TRIG_LIMIT: f64 = 1.0e4;
+    // Cephes' sinf parts (for π/4), doubled: 8, 12 and 24 significant bits.
+    const HALF_PI_PARTS: [f64; 3] = [1.5703125, 4.837_512_969_970_703e-4, 7.549_789_954_891_882e-8];
+    const LN_2_PARTS: [f64; 2] = [0.693_359_375, -2.121_944_4e-4];
+    // Left out: S5 x¹¹ < 2e-9, C4 x¹⁰ < 3e-8, r⁸/8! < 6e-9.
+    const SIN_TERMS: usize = 4;
+    const COS_TERMS: usize = 3;
+    const EXP_DEGREE: usize = 7;
+
+    #[inline(always)]
+    fn round_with_quadrant(self) -> (Self, u32) {
+        const SHIFT: f32 = 12_582_912.0; // 1.5 · 2²³
+        let t = self + SHIFT;
+        (t - SHIFT, t.to_bits() & 3)
+    }
+
+    #[inline(always)]
+    fn pow2i(n: Self) -> Self {
+        f32::from_bits(((n as i32 + 127) as u32) << 23)
+    }
 }
 
 impl Real for f64 {
@@ -55,6 +103,28 @@ impl Real for f64 {
     #[inline(always)]
     fn of_i32(value: i32) -> Self {
         value as f64
+    }
+
+    const FAST_TRIG_LIMIT: f64 = 8.0e5;
+    // fdlibm's pio2_1, pio2_2 (33 bits each) and pio2_2t; ln2_hi, ln2_lo.
+    #[allow(clippy::excessive_precision)]
+    const HALF_PI_PARTS: [f64; 3] = [1.570_796_326_734_125_6, 6.077_100_506_303_966e-11, 2.022_266_248_795_950_6e-21];
+    #[allow(clippy::excessive_precision)]
+    const LN_2_PARTS: [f64; 2] = [6.931_471_803_691_238e-1, 1.908_214_929_270_587_7e-10];
+    const SIN_TERMS: usize = 6;
+    const COS_TERMS: usize = 6;
+    const EXP_DEGREE: usize = 12;
+
+    #[inline(always)]
+    fn round_with_quadrant(self) -> (Self, u32) {
+        const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵²
+        let t = self + SHIFT;
+        (t - SHIFT, (t.to_bits() & 3) as u32)
+    }
+
+    #[inline(always)]
+    fn pow2i(n: Self) -> Self {
+        f64::from_bits(((n as i64 + 1023) as u64) << 52)
     }
 }
 

@@ -493,15 +493,51 @@ fn water_velocities_of_wet_triangles<T: Real, W: WaterSurface<T> + ?Sized>(
             }
         }
     }
-    for (vertex, u) in velocities.iter_mut().enumerate() {
-        if !u.y.is_finite() {
-            *u = Vector3::repeat(nan);
+    // The needed vertices eight at a time (the last group padded with its first vertex).
+    let mut group = [0usize; QUERY_LANES];
+    let mut count = 0;
+    for vertex in 0..velocities.len() {
+        if !velocities[vertex].y.is_finite() {
+            velocities[vertex] = Vector3::repeat(nan);
             continue;
         }
-        *u = water.velocity_at(&points_ws[vertex], u.x, time);
+        group[count] = vertex;
+        count += 1;
+        if count == QUERY_LANES {
+            velocities_of_group(&group, count, points_ws, water, time, velocities)?;
+            count = 0;
+        }
+    }
+    if count > 0 {
+        let first = group[0];
+        group[count..].fill(first);
+        velocities_of_group(&group, count, points_ws, water, time, velocities)?;
+    }
+    Ok(())
+}
+
+/// The water's velocity at the vertices `group[..count]` (heights above the surface in
+/// `velocities[v].x`), by [`WaterSurface::velocity_lanes`].
+#[inline]
+fn velocities_of_group<T: Real, W: WaterSurface<T> + ?Sized>(
+    group: &[usize; QUERY_LANES],
+    count: usize,
+    points_ws: &[Point3<T>],
+    water: &W,
+    time: T,
+    velocities: &mut [Vector3<T>],
+) -> Result<(), StepError> {
+    let x = group.map(|v| points_ws[v].x);
+    let y = group.map(|v| points_ws[v].y);
+    let z = group.map(|v| points_ws[v].z);
+    let heights = group.map(|v| velocities[v].x);
+    let mut out = [Vector3::zeros(); QUERY_LANES];
+    water.velocity_lanes(&x, &y, &z, &heights, time, &mut out);
+    for (&vertex, u) in group[..count].iter().zip(&out) {
         if !u.iter().all(|c| c.is_finite()) {
             return Err(StepError::NonFiniteWaterVelocity { vertex });
         }
+        velocities[vertex] = *u;
     }
     Ok(())
 }

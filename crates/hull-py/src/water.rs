@@ -119,6 +119,20 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
     fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
         self.inner().velocity_at(point, height, time) + self.current
     }
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        self.inner().velocity_lanes(x, y, z, heights, time, out);
+        for u in out.iter_mut() {
+            *u += self.current;
+        }
+    }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.inner().uniform_velocity().map(|u| u + self.current)
     }

@@ -16,8 +16,8 @@
 use nalgebra::{Point3, Vector2, Vector3};
 
 use super::{QUERY_LANES, WaterSurface, WavePressure, require};
-use crate::Real;
 use crate::error::WaterError;
+use crate::{Real, trig};
 
 /// The wavenumber `k` (rad/m) of a linear wave of angular frequency `omega` (rad/s) in water
 /// of `depth` (m; `None`: deep water, `k = ω²/g`) under `gravity` (m/s²): the root of the
@@ -200,7 +200,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
     fn elevation_unchecked(&self, x: T, z: T, time: T) -> T {
         let mut eta = self.mean_level;
         for c in self.components.as_ref() {
-            eta += c.amplitude * c.phase_at(x, z, time).cos();
+            eta += c.amplitude * trig::sin_cos(c.phase_at(x, z, time)).1;
         }
         eta
     }
@@ -221,7 +221,27 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         out[..points.len()].fill(self.mean_level);
         for c in self.components.as_ref() {
             for (p, eta) in points.iter().zip(out.iter_mut()) {
-                *eta += c.amplitude * c.phase_at(p.x, p.z, time).cos();
+                *eta += c.amplitude * trig::sin_cos(c.phase_at(p.x, p.z, time)).1;
+            }
+        }
+        Ok(())
+    }
+
+    /// The sum in lanes (polynomial cosines as vector code), the same bits as one by one.
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        *out = [self.mean_level; QUERY_LANES];
+        for c in self.components.as_ref() {
+            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+            let (_, cos) = trig::sin_cos_lanes(&theta);
+            for l in 0..QUERY_LANES {
+                out[l] += c.amplitude * cos[l];
             }
         }
         Ok(())
@@ -242,6 +262,43 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         self.orbital_velocity(point, height, time)
     }
 
+    /// Deep water in lanes (vector code), the same bits as [`WaterSurface::velocity_at`]
+    /// point by point; finite depth point by point.
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        if self.depth.is_some() {
+            for l in 0..QUERY_LANES {
+                out[l] = self.orbital_velocity(&Point3::new(x[l], y[l], z[l]), heights[l], time);
+            }
+            return;
+        }
+        let zeta: [T; QUERY_LANES] = core::array::from_fn(|l| heights[l].min(T::zero()));
+        let mut u = [[T::zero(); QUERY_LANES]; 3];
+        for c in self.components.as_ref() {
+            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+            let (sin, cos) = trig::sin_cos_lanes(&theta);
+            let aw = c.amplitude * c.angular_frequency;
+            for l in 0..QUERY_LANES {
+                // ζ ≤ 0: `exp_nonpositive` without its branch, to the bit.
+                let speed = aw * trig::exp_kernel((c.wavenumber * zeta[l]).max(T::lit(-80.0)));
+                let horizontal = speed * cos[l];
+                u[0][l] += horizontal * c.direction.x;
+                u[1][l] += speed * sin[l];
+                u[2][l] += horizontal * c.direction.y;
+            }
+        }
+        for l in 0..QUERY_LANES {
+            out[l] = Vector3::new(u[0][l], u[1][l], u[2][l]);
+        }
+    }
+
     /// Linear theory's pressure under the surface (with [`WavePressure::Linear`]): the
     /// height `h = y − η` becomes `h + Σ aᵢ cos θᵢ (1 − Zᵢ(ζ))`, the head of
     /// `p = ρ g (−y + Σ aᵢ Zᵢ(ζ) cos θᵢ)` (see [`WavePressure`]).
@@ -256,21 +313,30 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         if self.pressure == WavePressure::SurfaceFollowing {
             return Ok(());
         }
-        // Only the lanes under water: above it the head is the height. (The cosine and the
-        // exponential are calls, not vector code, so skipping a lane saves them.)
-        for l in 0..QUERY_LANES {
-            if heads[l] >= T::zero() || !heads[l].is_finite() {
-                continue;
-            }
+        // Every lane in vector code, the dry ones at ζ = 0 (a zero deficit); only the lanes
+        // under water take the result (above the surface the head is the height).
+        let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| heads[l] < T::zero() && heads[l].is_finite());
+        if !wet.iter().any(|&w| w) {
+            return Ok(());
+        }
+        let zeta: [T; QUERY_LANES] = core::array::from_fn(|l| match wet[l] {
             // η − mean = (y − mean) − (y − η).
-            let eta = (y[l] - self.mean_level) - heads[l];
-            let zeta = stretched_depth(heads[l], eta, self.depth);
-            let mut correction = T::zero();
-            for c in self.components.as_ref() {
-                let theta = c.phase_at(x[l], z[l], time);
-                correction += c.amplitude * theta.cos() * DecayProfile::new(c, self.depth).deficit(zeta);
+            true => stretched_depth(heads[l], (y[l] - self.mean_level) - heads[l], self.depth),
+            false => T::zero(),
+        });
+        let mut correction = [T::zero(); QUERY_LANES];
+        for c in self.components.as_ref() {
+            let profile = DecayProfile::new(c, self.depth);
+            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+            let (_, cos) = trig::sin_cos_lanes(&theta);
+            for l in 0..QUERY_LANES {
+                correction[l] += c.amplitude * cos[l] * profile.deficit(zeta[l]);
             }
-            heads[l] = (heads[l] + correction).min(T::zero());
+        }
+        for l in 0..QUERY_LANES {
+            if wet[l] {
+                heads[l] = (heads[l] + correction[l]).min(T::zero());
+            }
         }
         Ok(())
     }
@@ -308,11 +374,13 @@ impl<T: Real> DecayProfile<T> {
         Self { k, finite }
     }
 
-    /// `1 − Z(ζ)` for `ζ ≤ 0`: `−expm1(k ζ)` in deep water, `1 − cosh(k(ζ + D))/cosh(k D)`.
+    /// `1 − Z(ζ)` for `ζ ≤ 0`: `1 − e^{k ζ}` in deep water (polynomial, vector code),
+    /// `1 − cosh(k(ζ + D))/cosh(k D)`.
     #[inline(always)]
     pub(crate) fn deficit(&self, zeta: T) -> T {
         match self.finite {
-            None => -(self.k * zeta).exp_m1(),
+            // ζ ≤ 0: `exp_nonpositive` without its branch (vector code in the lanes).
+            None => T::one() - trig::exp_kernel((self.k * zeta).max(T::lit(-80.0))),
             Some((d, cosh_kd)) => T::one() - (self.k * (zeta + d)).cosh() / cosh_kd,
         }
     }
@@ -329,10 +397,10 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
             None => {
                 let zeta = height.min(T::zero());
                 for c in self.components.as_ref() {
-                    let theta = c.phase_at(point.x, point.z, time);
-                    let speed = c.amplitude * c.angular_frequency * (c.wavenumber * zeta).exp();
-                    let horizontal = speed * theta.cos();
-                    u += Vector3::new(horizontal * c.direction.x, speed * theta.sin(), horizontal * c.direction.y);
+                    let (sin, cos) = trig::sin_cos(c.phase_at(point.x, point.z, time));
+                    let speed = c.amplitude * c.angular_frequency * trig::exp_nonpositive(c.wavenumber * zeta);
+                    let horizontal = speed * cos;
+                    u += Vector3::new(horizontal * c.direction.x, speed * sin, horizontal * c.direction.y);
                 }
             }
             Some(depth) => {
@@ -340,10 +408,10 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
                 let column = (depth + eta).max(T::default_epsilon() * depth);
                 let zeta = (depth * (y - eta) / column).min(T::zero()).max(-depth);
                 for c in self.components.as_ref() {
-                    let theta = c.phase_at(point.x, point.z, time);
+                    let (sin, cos) = trig::sin_cos(c.phase_at(point.x, point.z, time));
                     let kd = c.wavenumber * depth;
                     let (horizontal_profile, vertical_profile) = if kd.to_f64() > DEEP_KD {
-                        let e = (c.wavenumber * zeta).exp();
+                        let e = trig::exp_nonpositive(c.wavenumber * zeta);
                         (e, e)
                     } else {
                         let s = kd.sinh();
@@ -351,10 +419,10 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
                         (arg.cosh() / s, arg.sinh() / s)
                     };
                     let aw = c.amplitude * c.angular_frequency;
-                    let horizontal = aw * horizontal_profile * theta.cos();
+                    let horizontal = aw * horizontal_profile * cos;
                     u += Vector3::new(
                         horizontal * c.direction.x,
-                        aw * vertical_profile * theta.sin(),
+                        aw * vertical_profile * sin,
                         horizontal * c.direction.y,
                     );
                 }

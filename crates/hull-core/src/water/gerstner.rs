@@ -35,8 +35,8 @@ use nalgebra::{Matrix2, Point3, Vector2, Vector3};
 
 use super::airy::{require_valid_components, wave_elevation_bounds};
 use super::{QUERY_LANES, WaterSurface, WaveComponent, WavePressure, require};
-use crate::Real;
 use crate::error::WaterError;
+use crate::{Real, trig};
 
 /// The largest `S = Σ Q aᵢ kᵢ` [`GerstnerWaves::new`] accepts. At it the height is still
 /// found to rounding level (1e-9 m in f64; tested), but `1/(1 − S) = 100` amplifies rounding,
@@ -119,7 +119,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> GerstnerWaves<T, S> {
         for c in self.components.as_ref() {
             let theta = c.phase_at(p0.x, p0.y, time);
             let b = self.steepness * c.amplitude;
-            let (sin, cos) = theta.sin_cos();
+            let (sin, cos) = trig::sin_cos(theta);
             r -= c.direction * (b * sin);
             jacobian -= c.direction * c.direction.transpose() * (b * c.wavenumber * cos);
         }
@@ -172,7 +172,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> GerstnerWaves<T, S> {
         let mut eta = self.mean_level;
         for c in self.components.as_ref() {
             let theta = c.phase_at(p0.x, p0.y, time);
-            let (sin, cos) = theta.sin_cos();
+            let (sin, cos) = trig::sin_cos(theta);
             p -= c.direction * (self.steepness * c.amplitude * sin);
             eta += c.amplitude * cos + self.set_up(c);
         }
@@ -201,8 +201,8 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for GerstnerWaves<T,
         let zeta = (point.y - eta).min(T::zero());
         let mut u = Vector3::zeros();
         for c in self.components.as_ref() {
-            let (sin, cos) = c.phase_at(p0.x, p0.y, time).sin_cos();
-            let speed = c.amplitude * c.angular_frequency * (c.wavenumber * zeta).exp();
+            let (sin, cos) = trig::sin_cos(c.phase_at(p0.x, p0.y, time));
+            let speed = c.amplitude * c.angular_frequency * trig::exp_nonpositive(c.wavenumber * zeta);
             let horizontal = speed * cos;
             u += Vector3::new(horizontal * c.direction.x, speed * sin, horizontal * c.direction.y);
         }
@@ -230,8 +230,9 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for GerstnerWaves<T,
             let p0 = self.rest_position(x[l], z[l], time);
             let mut correction = T::zero();
             for c in self.components.as_ref() {
-                let cos = c.phase_at(p0.x, p0.y, time).cos();
-                correction += (c.amplitude * cos + self.set_up(c)) * -(c.wavenumber * h).exp_m1();
+                let (_, cos) = trig::sin_cos(c.phase_at(p0.x, p0.y, time));
+                correction +=
+                    (c.amplitude * cos + self.set_up(c)) * (T::one() - trig::exp_nonpositive(c.wavenumber * h));
             }
             heads[l] = (h + correction).min(T::zero());
         }

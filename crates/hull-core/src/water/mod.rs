@@ -88,7 +88,9 @@ pub trait WaterSurface<T: Real> {
     /// that know their components override it with linear theory's pressure, which decays
     /// with depth ([`WavePressure::Linear`], in `AiryWaves` and `GerstnerWaves`). A surface
     /// that wraps another must forward this and [`WaterSurface::pressure_heads`], or the
-    /// wrapped waves' pressure falls back to the surface-following one.
+    /// wrapped waves' pressure falls back to the surface-following one (and should forward
+    /// [`WaterSurface::elevation_lanes`] and [`WaterSurface::velocity_lanes`], which are only
+    /// faster).
     #[inline]
     fn pressure_head_lanes(
         &self,
@@ -142,6 +144,26 @@ pub trait WaterSurface<T: Real> {
     fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
         let _ = height;
         self.velocity(point, time)
+    }
+
+    /// [`WaterSurface::velocity_at`] of eight points given by coordinate (world, m) with
+    /// their heights above the surface: `out[l]` the velocity at point `l`, m/s. The step
+    /// asks the vertices of the wet triangles eight at a time with this; the default asks
+    /// `velocity_at` point by point, and an override (the Airy waves', as vector code) must
+    /// give the same velocities.
+    #[inline]
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        for l in 0..QUERY_LANES {
+            out[l] = self.velocity_at(&Point3::new(x[l], y[l], z[l]), heights[l], time);
+        }
     }
 
     /// `Some(u)` when the water moves with the same velocity `u` (m/s) everywhere and at all
@@ -222,6 +244,18 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
         (**self).velocity_at(point, height, time)
     }
     #[inline]
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        (**self).velocity_lanes(x, y, z, heights, time, out)
+    }
+    #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         (**self).uniform_velocity()
     }
@@ -296,6 +330,21 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     #[inline]
     fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
         self.water.velocity_at(point, height, time) + self.current
+    }
+    #[inline]
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        self.water.velocity_lanes(x, y, z, heights, time, out);
+        for u in out.iter_mut() {
+            *u += self.current;
+        }
     }
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
