@@ -99,12 +99,19 @@ fn sin_cos_kernel<T: Real>(x: T) -> (T, T) {
 /// `e^x` for `x ≤ 0` (see the module docs: `e^{max(x, −80)}`); libm's for `x > 0` or NaN.
 #[inline(always)]
 pub(crate) fn exp_nonpositive<T: Real>(x: T) -> T {
-    if x <= T::zero() { exp_kernel(x.max(T::lit(-80.0))) } else { x.exp() }
+    if x <= T::zero() { exp_nonpositive_unchecked(x) } else { x.exp() }
+}
+
+/// [`exp_nonpositive`] for an `x` known to be `≤ 0` (to the bit), without its branch: vector
+/// code in a loop over lanes.
+#[inline(always)]
+pub(crate) fn exp_nonpositive_unchecked<T: Real>(x: T) -> T {
+    exp_kernel(x.max(T::lit(-80.0)))
 }
 
 /// `e^x` for `−80 ≤ x ≤ 0`: no branch.
 #[inline(always)]
-pub(crate) fn exp_kernel<T: Real>(x: T) -> T {
+fn exp_kernel<T: Real>(x: T) -> T {
     let (n, _) = (x * T::lit(core::f64::consts::LOG2_E)).round_with_quadrant();
     let [l1, l2] = T::LN_2_PARTS;
     let r = (x - n * T::lit(l1)) - n * T::lit(l2);
@@ -175,7 +182,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for i in 0..=200_000 {
             let x = -80.0 * i as f64 / 200_000.0;
-            assert_eq!(exp_kernel(x).to_bits(), exp_nonpositive(x).to_bits());
+            assert_eq!(exp_nonpositive_unchecked(x).to_bits(), exp_nonpositive(x).to_bits());
             worst = worst.max((exp_nonpositive(x) / x.exp() - 1.0).abs());
         }
         assert!(worst < 4e-16, "f64: {worst:e}");

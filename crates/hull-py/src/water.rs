@@ -218,6 +218,39 @@ pub struct Water {
 
 impl Water {
     pub fn new(kind: WaterKind, density: f64, current: Option<&Bound<'_, PyAny>>, gravity: f64) -> PyResult<Self> {
+        Self::with_pressure(kind, density, current, gravity, WavePressure::Linear)
+    }
+
+    /// Waves with the pressure model named `pressure`: `"linear"` (linear theory's
+    /// incident-wave pressure, decaying with depth) or `"surface"` (hydrostatic under the
+    /// local surface, Kerner's).
+    pub fn waves(
+        kind: WaterKind,
+        density: f64,
+        current: Option<&Bound<'_, PyAny>>,
+        gravity: f64,
+        pressure: &str,
+    ) -> PyResult<Self> {
+        let pressure = match pressure {
+            "linear" => WavePressure::Linear,
+            "surface" => WavePressure::SurfaceFollowing,
+            other => {
+                return Err(argument(format!(
+                    "pressure: expected \"linear\" (decaying with depth, the default) or \"surface\" \
+                     (hydrostatic under the local surface), got {other:?}"
+                )));
+            }
+        };
+        Self::with_pressure(kind, density, current, gravity, pressure)
+    }
+
+    fn with_pressure(
+        kind: WaterKind,
+        density: f64,
+        current: Option<&Bound<'_, PyAny>>,
+        gravity: f64,
+        pressure: WavePressure,
+    ) -> PyResult<Self> {
         let density = scalar(density, "density")?;
         if density <= 0.0 {
             return Err(water_err(WaterError::InvalidParameter { name: "density", reason: "must be positive" }));
@@ -230,33 +263,13 @@ impl Water {
             Some(c) => vec3(c, "current")?,
             None => Vector3::zeros(),
         };
-        let spec = WaterSpec { kind, density, current, gravity, pressure: WavePressure::Linear };
-        let surface = spec.build::<f64>().map_err(water_err)?;
-        Ok(Self { spec, surface })
+        Self::from_spec(WaterSpec { kind, density, current, gravity, pressure })
     }
 
-    /// The water of an existing description (its values checked again).
+    /// The water of a description (its values checked by building it).
     pub fn from_spec(spec: WaterSpec) -> PyResult<Self> {
         let surface = spec.build::<f64>().map_err(water_err)?;
         Ok(Self { spec, surface })
-    }
-
-    /// The same waves with the pressure model named `pressure`: `"linear"` (linear theory's
-    /// incident-wave pressure, decaying with depth) or `"surface"` (hydrostatic under the
-    /// local surface, Kerner's).
-    pub fn with_pressure(mut self, pressure: &str) -> PyResult<Self> {
-        self.spec.pressure = match pressure {
-            "linear" => WavePressure::Linear,
-            "surface" => WavePressure::SurfaceFollowing,
-            other => {
-                return Err(argument(format!(
-                    "pressure: expected \"linear\" (decaying with depth, the default) or \"surface\" \
-                     (hydrostatic under the local surface), got {other:?}"
-                )));
-            }
-        };
-        self.surface = self.spec.build::<f64>().map_err(water_err)?;
-        Ok(self)
     }
 
     /// The pressure model's name (`"linear"` or `"surface"`).
@@ -437,7 +450,7 @@ impl AiryWaves {
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Airy { components, depth, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::new(kind, density, current, gravity)?.with_pressure(pressure)?))
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?))
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
@@ -474,7 +487,7 @@ impl GerstnerWaves {
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Gerstner { components, steepness, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::new(kind, density, current, gravity)?.with_pressure(pressure)?))
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?))
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
@@ -509,7 +522,7 @@ impl Sea {
         state.spreading = spreading;
         state.seed = seed.0;
         state.gravity = gravity;
-        Ok(Self(Water::new(WaterKind::Sea { state, components }, density, current, gravity)?.with_pressure(pressure)?))
+        Ok(Self(Water::waves(WaterKind::Sea { state, components }, density, current, gravity, pressure)?))
     }
 }
 

@@ -286,8 +286,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
             let (sin, cos) = trig::sin_cos_lanes(&theta);
             let aw = c.amplitude * c.angular_frequency;
             for l in 0..QUERY_LANES {
-                // ζ ≤ 0: `exp_nonpositive` without its branch, to the bit.
-                let speed = aw * trig::exp_kernel((c.wavenumber * zeta[l]).max(T::lit(-80.0)));
+                let speed = aw * trig::exp_nonpositive_unchecked(c.wavenumber * zeta[l]);
                 let horizontal = speed * cos[l];
                 u[0][l] += horizontal * c.direction.x;
                 u[1][l] += speed * sin[l];
@@ -343,8 +342,9 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
 }
 
 /// The Wheeler-stretched depth `ζ ∈ [−D, 0]` of a point `height` (m) above a surface `eta`
-/// (m, above the mean level): `D (y − η)/(D + η)` over depth `D`, `y − η` in deep water,
-/// and 0 at and above the surface.
+/// (m, above the mean level): `D (y − η)/(D + η)` over depth `D` (it maps `[−D, η]` onto
+/// `[−D, 0]`), `y − η` in deep water, and 0 at and above the surface. The pressure heads and
+/// the orbital velocity both use it.
 #[inline(always)]
 pub(crate) fn stretched_depth<T: Real>(height: T, eta: T, depth: Option<T>) -> T {
     let under = height.min(T::zero());
@@ -379,8 +379,7 @@ impl<T: Real> DecayProfile<T> {
     #[inline(always)]
     pub(crate) fn deficit(&self, zeta: T) -> T {
         match self.finite {
-            // ζ ≤ 0: `exp_nonpositive` without its branch (vector code in the lanes).
-            None => T::one() - trig::exp_kernel((self.k * zeta).max(T::lit(-80.0))),
+            None => T::one() - trig::exp_nonpositive_unchecked(self.k * zeta),
             Some((d, cosh_kd)) => T::one() - (self.k * (zeta + d)).cosh() / cosh_kd,
         }
     }
@@ -390,23 +389,20 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
     /// The orbital velocity at `point`, `height` (m) above the surface there (`y − η`).
     #[inline]
     fn orbital_velocity(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
-        let y = point.y - self.mean_level;
-        let eta = y - height;
+        let eta = (point.y - self.mean_level) - height;
+        let zeta = stretched_depth(height, eta, self.depth);
         let mut u = Vector3::zeros();
         match self.depth {
             None => {
-                let zeta = height.min(T::zero());
                 for c in self.components.as_ref() {
                     let (sin, cos) = trig::sin_cos(c.phase_at(point.x, point.z, time));
-                    let speed = c.amplitude * c.angular_frequency * trig::exp_nonpositive(c.wavenumber * zeta);
+                    let speed =
+                        c.amplitude * c.angular_frequency * trig::exp_nonpositive_unchecked(c.wavenumber * zeta);
                     let horizontal = speed * cos;
                     u += Vector3::new(horizontal * c.direction.x, speed * sin, horizontal * c.direction.y);
                 }
             }
             Some(depth) => {
-                // Wheeler stretching maps [−D, η] onto [−D, 0].
-                let column = (depth + eta).max(T::default_epsilon() * depth);
-                let zeta = (depth * (y - eta) / column).min(T::zero()).max(-depth);
                 for c in self.components.as_ref() {
                     let (sin, cos) = trig::sin_cos(c.phase_at(point.x, point.z, time));
                     let kd = c.wavenumber * depth;

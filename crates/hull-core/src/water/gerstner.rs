@@ -33,7 +33,7 @@
 
 use nalgebra::{Matrix2, Point3, Vector2, Vector3};
 
-use super::airy::{require_valid_components, wave_elevation_bounds};
+use super::airy::{DecayProfile, require_valid_components, wave_elevation_bounds};
 use super::{QUERY_LANES, WaterSurface, WaveComponent, WavePressure, require};
 use crate::error::WaterError;
 use crate::{Real, trig};
@@ -231,8 +231,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for GerstnerWaves<T,
             let mut correction = T::zero();
             for c in self.components.as_ref() {
                 let (_, cos) = trig::sin_cos(c.phase_at(p0.x, p0.y, time));
-                correction +=
-                    (c.amplitude * cos + self.set_up(c)) * (T::one() - trig::exp_nonpositive(c.wavenumber * h));
+                correction += (c.amplitude * cos + self.set_up(c)) * DecayProfile::new(c, None).deficit(h);
             }
             heads[l] = (h + correction).min(T::zero());
         }

@@ -87,15 +87,7 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
     /// velocities at `storage[storage_len(nx, nz)..]`, three per node, x-major
     /// ([`HeightField::velocities`]). Errors as `new`, and when a velocity is not finite.
     pub fn with_velocity(nx: usize, nz: usize, origin: [T; 2], spacing: T, storage: S) -> Result<Self, WaterError> {
-        let needed = Self::storage_len_with_velocity(nx, nz);
-        let got = storage.as_ref().len();
-        if nx >= 2 && nz >= 2 && got < needed {
-            return Err(WaterError::BufferTooSmall { needed, got });
-        }
-        let mut field = Self::new(nx, nz, origin, spacing, storage)?;
-        field.velocity = true;
-        field.update_planes()?;
-        Ok(field)
+        Self::build(nx, nz, origin, spacing, storage, true)
     }
 
     /// A grid of `nx × nz` nodes (at least 2 × 2) with `origin = (x₀, z₀)` (m) and `spacing`
@@ -107,27 +99,24 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
     /// non-finite origin, a node height that is not finite; [`WaterError::BufferTooSmall`]
     /// when `storage` is shorter than [`Self::storage_len`].
     pub fn new(nx: usize, nz: usize, origin: [T; 2], spacing: T, storage: S) -> Result<Self, WaterError> {
+        Self::build(nx, nz, origin, spacing, storage, false)
+    }
+
+    /// [`HeightField::new`] or, with `velocity`, [`HeightField::with_velocity`]: the checks,
+    /// then the planes once.
+    fn build(nx: usize, nz: usize, origin: [T; 2], spacing: T, storage: S, velocity: bool) -> Result<Self, WaterError> {
         require(nx >= 2 && nz >= 2, "shape", "the grid needs at least 2 × 2 nodes")?;
         require(spacing.is_finite() && spacing > T::zero(), "spacing", "must be finite and positive")?;
         require(origin[0].is_finite() && origin[1].is_finite(), "origin", "must be finite")?;
-        let needed = Self::storage_len(nx, nz);
+        let needed = if velocity { Self::storage_len_with_velocity(nx, nz) } else { Self::storage_len(nx, nz) };
         let got = storage.as_ref().len();
         if got < needed {
             return Err(WaterError::BufferTooSmall { needed, got });
         }
         let inverse_spacing = T::one() / spacing;
         require(inverse_spacing.is_finite(), "spacing", "too small: its inverse overflows")?;
-        let mut field = Self {
-            nx,
-            nz,
-            origin,
-            spacing,
-            inverse_spacing,
-            edge: EdgePolicy::Error,
-            bounds: None,
-            velocity: false,
-            storage,
-        };
+        let mut field =
+            Self { nx, nz, origin, spacing, inverse_spacing, edge: EdgePolicy::Error, bounds: None, velocity, storage };
         field.update_planes()?;
         Ok(field)
     }
@@ -224,14 +213,21 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
 
     /// Sets every node height to `height(x, z)` and updates the planes.
     pub fn fill(&mut self, mut height: impl FnMut(T, T) -> T) -> Result<(), WaterError> {
-        let (nx, nz, [x0, z0], s) = (self.nx, self.nz, self.origin, self.spacing);
+        let nodes = self.nodes();
         let heights = self.heights_mut();
-        for i in 0..nx {
-            for j in 0..nz {
-                heights[i * nz + j] = height(x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64));
-            }
+        for (node, x, z) in nodes {
+            heights[node] = height(x, z);
         }
         self.update_planes()
+    }
+
+    /// Every node as `(index, x, z)` (world, m), x-major: what the fills walk.
+    fn nodes(&self) -> impl Iterator<Item = (usize, T, T)> + use<T, S> {
+        let (nz, [x0, z0], s) = (self.nz, self.origin, self.spacing);
+        (0..self.nx * nz).map(move |node| {
+            let (i, j) = (node / nz, node % nz);
+            (node, x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64))
+        })
     }
 
     /// Re-centres the grid on world `(x, z)` (origin snapped to a multiple of the spacing)
@@ -244,51 +240,42 @@ impl<T: Real, S: AsRef<[T]> + AsMut<[T]>> HeightField<T, S> {
         let snap = |v: T| (v / self.spacing).round() * self.spacing;
         self.origin = [snap(x - half_x), snap(z - half_z)];
         let mut error = None;
-        let (nx, nz, [x0, z0], s) = (self.nx, self.nz, self.origin, self.spacing);
-        let (heights, rest) = self.storage.as_mut().split_at_mut(nx * nz);
-        let start = Self::storage_len(nx, nz) - nx * nz;
-        let mut velocities = self.velocity.then(|| &mut rest[start..start + 3 * nx * nz]);
-        for i in 0..nx {
-            for j in 0..nz {
-                let (px, pz) = (x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64));
-                let node = i * nz + j;
-                heights[node] = match source.elevation(px, pz, time) {
-                    Ok(h) => h,
-                    Err(e) => {
-                        error.get_or_insert(e);
-                        T::zero()
-                    }
-                };
-                if let Some(v) = velocities.as_mut() {
-                    // The velocity of the water at the surface point.
-                    let u = source.velocity(&Point3::new(px, heights[node], pz), time);
-                    v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
+        let nodes = self.nodes();
+        let n = self.nx * self.nz;
+        let (heights, rest) = self.storage.as_mut().split_at_mut(n);
+        let start = Self::storage_len(self.nx, self.nz) - n;
+        let mut velocities = self.velocity.then(|| &mut rest[start..start + 3 * n]);
+        for (node, px, pz) in nodes {
+            heights[node] = match source.elevation(px, pz, time) {
+                Ok(h) => h,
+                Err(e) => {
+                    error.get_or_insert(e);
+                    T::zero()
                 }
+            };
+            if let Some(v) = velocities.as_mut() {
+                // The velocity of the water at the surface point.
+                let u = source.velocity(&Point3::new(px, heights[node], pz), time);
+                v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
             }
         }
-        if let Some(e) = error {
-            self.update_planes().ok();
-            return Err(e);
-        }
-        self.update_planes()
+        self.update_planes()?;
+        error.map_or(Ok(()), Err)
     }
 
     /// Sets every node velocity to `velocity(x, z)` (m/s) and updates the planes; an error
     /// for a grid without velocities.
     pub fn fill_velocity(&mut self, mut velocity: impl FnMut(T, T) -> Vector3<T>) -> Result<(), WaterError> {
-        let (nx, nz, [x0, z0], s) = (self.nx, self.nz, self.origin, self.spacing);
+        let nodes = self.nodes();
         let Some(v) = self.velocities_mut() else {
             return Err(WaterError::InvalidParameter {
                 name: "velocities",
                 reason: "this grid holds no velocities: build it with HeightField::with_velocity",
             });
         };
-        for i in 0..nx {
-            for j in 0..nz {
-                let u = velocity(x0 + s * T::lit(i as f64), z0 + s * T::lit(j as f64));
-                let node = i * nz + j;
-                v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
-            }
+        for (node, x, z) in nodes {
+            let u = velocity(x, z);
+            v[3 * node..3 * node + 3].copy_from_slice(&[u.x, u.y, u.z]);
         }
         self.update_planes()
     }
