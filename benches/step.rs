@@ -10,7 +10,7 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hull_core::nalgebra::Vector3;
-use hull_core::water::{FlatWater, GerstnerWaves, WaterSurface, WavePressure};
+use hull_core::water::{FlatWater, GerstnerWaves, WaterSurface, WavePressure, WaveSampling};
 use hull_core::{BodyMotion, BodyPose, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, shapes};
 use hull_validation::workload::{
     bench_grid, bench_sea, bench_waves, every_force, heeled_pose, icosphere, wigley_grid, wigley_heeled, wigley_hull,
@@ -131,6 +131,9 @@ fn wigley(c: &mut Criterion) {
     let terms = Some(every_force::<f32>());
     bench_hulls(c, "wigley_all_forces_jonswap32/f32", &sea, &hull, pose, terms, 50, &FORCES);
     bench_hulls(c, "wigley_all_forces_jonswap32_surface/f32", &surface, &hull, pose, terms, 50, &FORCES);
+    // The same sea summed at every vertex (no grid): the exact path's cost.
+    let direct = sea.clone().with_sampling(WaveSampling::Direct).expect("direct sampling is valid");
+    bench_hulls(c, "wigley_all_forces_jonswap32_direct/f32", &direct, &hull, pose, terms, 50, &FORCES);
 }
 
 /// The smallest hull: a unit cube (12 triangles), heeled and half submerged, flat water,

@@ -13,6 +13,8 @@
 //! - `sea`: `all_no_pieces` in the benches' 32-component JONSWAP sea with linear wave
 //!   pressure (the default); `sea_surface` with the surface-following pressure (reported,
 //!   not budgeted);
+//! - `wigley_all`, `wigley_sea`: `all_no_pieces` and `sea` on the 9 478-triangle Wigley hull
+//!   at 30° heel (issue 17's workload: the sea against flat water, every force on);
 //! - `fleet`: `FloatingBodySet::update_world` on the 100 Wigley boats of
 //!   `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces).
 //!
@@ -24,6 +26,7 @@ use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, 
 use hull_rapier::FloatingBodySet;
 use hull_validation::workload::{
     FleetHull, bench_grid, bench_sea, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
+    wigley_heeled, wigley_hull,
 };
 use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
@@ -147,10 +150,12 @@ fn main() {
     // The icosphere's subdivision level (20 · 4^s triangles): 5 for the guard; smaller ones
     // show the per-call costs when profiling by hand.
     let subdivisions = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(5);
-    let hull = icosphere::<f32>(subdivisions);
+    // The Wigley hull at 30° heel for the `wigley_*` modes (issue 17's sea workload).
+    let wigley = mode.starts_with("wigley_");
+    let hull = if wigley { wigley_hull::<f32>() } else { icosphere::<f32>(subdivisions) };
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let pose = heeled_pose::<f32>();
+    let pose = if wigley { wigley_heeled::<f32>() } else { heeled_pose::<f32>() };
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
     // The benches' grid: 65 × 65 at 0.1 m around the body, filled from 8 Airy components.
@@ -169,7 +174,10 @@ fn main() {
                 black_box(guarded_read(&scratch, &view));
                 out
             }
-            "sea" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params),
+            "wigley_all" => {
+                guarded_all_no_pieces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params)
+            }
+            "sea" | "wigley_sea" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params),
             "sea_surface" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea_surface, &fluid, &params),
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),

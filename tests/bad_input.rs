@@ -189,8 +189,13 @@ fn too_small_buffers_name_the_buffer_and_write_nothing() {
         let mut flux = vec![f64::NAN; t - short(BufferKind::PreviousFlux)];
         let mut sub = vec![SubmergedTriangle::default(); 2 * t - short(BufferKind::Submerged)];
         let mut wl = vec![WaterlineSegment::default(); t - short(BufferKind::Waterline)];
-        let mut buffers =
-            StepBuffers { points_ws: &mut ws, heights: &mut h, water_velocities: &mut u, previous_flux: &mut flux };
+        let mut buffers = StepBuffers {
+            points_ws: &mut ws,
+            heights: &mut h,
+            water_velocities: &mut u,
+            previous_flux: &mut flux,
+            wave_grid: &mut [],
+        };
         let mut blocks = vec![hull_core::pieces::PieceBlock::empty(); hull.block_count()];
         let mut pieces = PieceBuffers::new(&hull, &mut blocks, &mut sub, &mut wl).unwrap();
         let err = compute(&hull, &every, &mut buffers, &mut pieces).unwrap_err();
@@ -219,8 +224,13 @@ fn water_velocity_buffer_and_values() {
     let (mut ws, mut h) = (vec![Point3::origin(); v], vec![0.0; v]);
     let mut flux = vec![f64::NAN; t];
     let mut run = |water: &dyn WaterSurface<f64>, velocities: &mut [Vector3<f64>]| {
-        let mut buffers =
-            StepBuffers { points_ws: &mut ws, heights: &mut h, water_velocities: velocities, previous_flux: &mut flux };
+        let mut buffers = StepBuffers {
+            points_ws: &mut ws,
+            heights: &mut h,
+            water_velocities: velocities,
+            previous_flux: &mut flux,
+            wave_grid: &mut [],
+        };
         let input = StepInput::new(pose, water).dt(0.01).motion(motion).params(params);
         compute(&hull, &input, &mut buffers, &mut ())
     };

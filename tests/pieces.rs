@@ -29,7 +29,7 @@ use hull_validation::{Rng, reference_step, reference_submerged};
 
 /// Buffers with only the per-vertex points and heights.
 fn vertex_buffers<'a>(points_ws: &'a mut [Point3<f64>], heights: &'a mut [f64]) -> StepBuffers<'a, f64> {
-    StepBuffers { heights, points_ws, water_velocities: &mut [], previous_flux: &mut [] }
+    StepBuffers { heights, points_ws, water_velocities: &mut [], previous_flux: &mut [], wave_grid: &mut [] }
 }
 
 fn hulls() -> Vec<(&'static str, OwnedHull<f64>)> {
@@ -397,6 +397,7 @@ fn bad_input_is_a_typed_error() {
         heights: &mut heights,
         water_velocities: &mut velocities,
         previous_flux: &mut history,
+        wave_grid: &mut [],
     };
     let moving = StepInput::new(pose, &airy).dt(0.01).motion(motion).params(HydrodynamicParams::default());
     let e = compute(&hull, &moving, &mut buffers, &mut ());

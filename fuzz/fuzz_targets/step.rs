@@ -7,7 +7,9 @@
 #![no_main]
 
 use hull_core::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
-use hull_core::water::{AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent, WavePressure};
+use hull_core::water::{
+    AiryWaves, FlatWater, GerstnerWaves, HeightField, WaterSurface, WaveComponent, WavePressure, WaveSampling,
+};
 use hull_core::{BodyMotion, BodyPose, Fluid, ForceKind, HydrodynamicParams, OwnedHull, Scratch, StepInput, shapes};
 use hull_fuzz::{Input, accept};
 use libfuzzer_sys::fuzz_target;
@@ -111,7 +113,7 @@ fuzz_target!(|data: &[u8]| {
         }
         1 | 2 => {
             let depth = input.bool().then(|| input.f64());
-            let comps: Result<Vec<_>, _> = (0..1 + input.byte() % 4)
+            let comps: Result<Vec<_>, _> = (0..1 + input.byte() % 8)
                 .map(|_| WaveComponent::new(input.f64(), input.f64(), input.f64(), input.f64(), depth, 9.81))
                 .collect();
             let Ok(comps) = comps else { return };
@@ -119,7 +121,15 @@ fuzz_target!(|data: &[u8]| {
             let pressure = if input.bool() { WavePressure::Linear } else { WavePressure::SurfaceFollowing };
             if input.bool() {
                 let Ok(waves) = AiryWaves::new(comps, input.f64(), depth) else { return };
-                run(&mut input, &hull, &waves.with_pressure(pressure));
+                // Sampled on a grid around the body (any resolution the constructor takes,
+                // the default included) or summed at the vertices.
+                let sampling = match input.byte() % 3 {
+                    0 => WaveSampling::Direct,
+                    1 => WaveSampling::default(),
+                    _ => WaveSampling::Grid { cells_per_wavelength: input.byte() as u16 * 4 },
+                };
+                let Ok(waves) = waves.with_pressure(pressure).with_sampling(sampling) else { return };
+                run(&mut input, &hull, &waves);
             } else {
                 let Ok(waves) = GerstnerWaves::new(comps, input.f64(), input.f64()) else { return };
                 run(&mut input, &hull, &waves.with_pressure(pressure));

@@ -28,7 +28,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::Real;
 use crate::blocks::TriangleBlock;
-use crate::clip::{SubmergedTriangle, WaterlineSegment, check_len};
+use crate::clip::check_len;
+#[cfg(feature = "alloc")]
+use crate::clip::{SubmergedTriangle, WaterlineSegment};
 use crate::error::{BufferKind, StepError, WaterError};
 use crate::forces::{ForceBreakdown, ForceKind, Wrench};
 use crate::hull::Hull;
@@ -36,8 +38,10 @@ use crate::hydrodynamics::{BodyMotion, HydrodynamicParams, HydrodynamicPass, Wat
 use crate::hydrostatics::Fluid;
 use crate::lanes::LANES;
 use crate::pass::{self, HeightFloor, HeightSource};
-use crate::pieces::{PieceBlock, PieceBuffers, PieceCounts, PieceFrame, PieceSink, Submerged};
-use crate::water::{QUERY_LANES, WaterSurface};
+#[cfg(feature = "alloc")]
+use crate::pieces::{PieceBlock, PieceBuffers, PieceCounts, Submerged};
+use crate::pieces::{PieceFrame, PieceSink};
+use crate::water::{QUERY_LANES, SampleRegion, WaterSurface};
 
 // The vertices' lanes are the water query's.
 const _: () = assert!(LANES == QUERY_LANES);
@@ -195,6 +199,22 @@ pub struct StepBuffers<'a, T: nalgebra::Scalar> {
     /// NaN where there is none yet. One per triangle when slamming is on. Fill it with NaN to
     /// start (or restart, after a teleport) a body's history.
     pub previous_flux: &'a mut [T],
+    /// Room for waves sampled on a grid around the body ([`WaterSurface::sample_grid`],
+    /// [`WaveSampling`](crate::water::WaveSampling)); empty, or too small for the grid a
+    /// step would use, means the waves are summed at every vertex instead (the same forces
+    /// to the grid's accuracy, slower). [`wave_grid_len`] entries for a hull is what
+    /// [`Scratch`] gives.
+    pub wave_grid: &'a mut [T],
+}
+
+/// The room [`StepBuffers::wave_grid`] gets in a [`Scratch`] for a hull of `vertices`
+/// vertices: `16 V + 8192` values (a grid node holds its elevation and eight values per
+/// depth level). That holds the grids of the benches' hulls in their seas with room to
+/// spare (the Wigley hull's, 9 478 triangles, uses about a third); a grid that would need
+/// more is one much larger than the hull, where sampling pays little, and the step sums at
+/// the vertices instead.
+pub const fn wave_grid_len(vertices: usize) -> usize {
+    vertices.saturating_mul(16).saturating_add(8192)
 }
 
 /// The result of one step for one body.
@@ -249,15 +269,52 @@ pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
     buffers: &mut StepBuffers<'_, T>,
     pieces: &mut S,
 ) -> Result<WaterForces<T>, StepError> {
-    let StepInput { ref pose, ref motion, water, time, dt, ref fluid, ref params } = *input;
+    let StepInput { ref pose, water, time, ref params, .. } = *input;
     check_inputs(hull, input, buffers.previous_flux.len())?;
     let frame = BodyFrame::new(hull, pose)?;
     pieces.begin(hull, &frame.pass)?;
     let n = hull.vertices().len();
-    let StepBuffers { points_ws, heights, water_velocities, previous_flux } = buffers;
+    let StepBuffers { points_ws, heights, water_velocities, previous_flux, wave_grid } = buffers;
     // The water's velocity per vertex needs the vertices' world points and heights.
     let uniform_velocity = water.uniform_velocity();
     let velocity_per_vertex = params.needs_pass() && params.needs_water_velocity() && uniform_velocity.is_none();
+    // Waves that sample on a grid are read from it for every vertex query; the body's own
+    // relative velocity below still asks the water itself.
+    let sampled = match water.uniform_elevation().is_none() && !wave_grid.is_empty() && time.is_finite() {
+        true => water.sample_grid(&frame.region(hull, n, velocity_per_vertex), time, wave_grid)?,
+        false => None,
+    };
+    let buffers = VertexBuffers { points_ws, heights, water_velocities, previous_flux };
+    match &sampled {
+        Some(grid) => sum(hull, input, &frame, grid, buffers, velocity_per_vertex, uniform_velocity, pieces),
+        None => sum(hull, input, &frame, water, buffers, velocity_per_vertex, uniform_velocity, pieces),
+    }
+}
+
+/// The step's per-vertex buffers, out of [`StepBuffers`].
+struct VertexBuffers<'b, T: nalgebra::Scalar> {
+    points_ws: &'b mut [Point3<T>],
+    heights: &'b mut [T],
+    water_velocities: &'b mut [Vector3<T>],
+    previous_flux: &'b mut [T],
+}
+
+/// The step after its checks: the heights and the sums, with `query` answering every
+/// per-vertex question about the water (the water itself or its grid).
+#[allow(clippy::too_many_arguments)]
+fn sum<T: Real, W: WaterSurface<T> + ?Sized, Q: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
+    hull: &Hull<'_, T>,
+    input: &StepInput<'_, T, W>,
+    frame: &BodyFrame<'_, T>,
+    query: &Q,
+    buffers: VertexBuffers<'_, T>,
+    velocity_per_vertex: bool,
+    uniform_velocity: Option<Vector3<T>>,
+    pieces: &mut S,
+) -> Result<WaterForces<T>, StepError> {
+    let StepInput { ref pose, ref motion, water, time, dt, ref fluid, ref params } = *input;
+    let VertexBuffers { points_ws, heights, water_velocities, previous_flux } = buffers;
+    let n = hull.vertices().len();
     let above = match velocity_per_vertex {
         true => {
             check_len(BufferKind::WaterVelocities, water_velocities.len(), hull.vertices().len())?;
@@ -265,7 +322,7 @@ pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
         }
         false => None,
     };
-    let heights = frame.heights(hull, pose, water, time, above, points_ws, heights)?;
+    let heights = frame.heights(hull, pose, query, time, above, points_ws, heights)?;
     let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
     let triangle_count = hull.triangles().len();
     let mut breakdown = ForceBreakdown::zero();
@@ -279,7 +336,7 @@ pub fn compute<T: Real, W: WaterSurface<T> + ?Sized, S: PieceSink<T>>(
                     hull.triangles(),
                     &points_ws[..n],
                     per_vertex,
-                    water,
+                    query,
                     time,
                     velocities,
                 )?;
@@ -687,6 +744,18 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         Ok(HeightSource::PerVertex { heights, floor: floor.filter(|f| f.h0.is_finite() && f.slack.is_finite()) })
     }
 
+    /// The world box around the hull's (body-frame) bounding box in this pose, for a grid
+    /// of the waves: `G_ws + R (c − G) ± |R| e` for the box's centre `c` and half-extents `e`.
+    fn region(&self, hull: &Hull<'_, T>, points: usize, velocity: bool) -> SampleRegion<T> {
+        let properties = hull.properties();
+        let half = (properties.bounds_max - properties.bounds_min) * T::lit(0.5);
+        let centre = nalgebra::center(&properties.bounds_min, &properties.bounds_max);
+        let r = &self.pass.rotation;
+        let mid = self.com_ws + r * (centre - (properties.centroid - self.pass.offset));
+        let reach = r.abs() * half;
+        SampleRegion { min: mid - reach, max: mid + reach, points, velocity }
+    }
+
     /// The heights' constant in still water at `level`, `h₀ = (G_y − level) + k · (O − G)`,
     /// so that `h = h₀ + k · (v − O)` (`k = Rᵀ ŷ`).
     fn still_water_h0(&self, k: &Vector3<T>, level: T) -> T {
@@ -711,6 +780,7 @@ pub struct Scratch<T: nalgebra::Scalar> {
     cut: alloc::vec::Vec<SubmergedTriangle<T>>,
     waterline: alloc::vec::Vec<WaterlineSegment<T>>,
     previous_flux: alloc::vec::Vec<T>,
+    wave_grid: alloc::vec::Vec<T>,
     counts: PieceCounts,
     frame: PieceFrame<T>,
     /// The address and length of the blocks of the hull the pieces were kept for.
@@ -730,6 +800,7 @@ impl<T: Real> Scratch<T> {
             cut: alloc::vec![SubmergedTriangle::default(); hull.submerged_capacity()],
             waterline: alloc::vec![WaterlineSegment::default(); hull.waterline_capacity()],
             previous_flux: alloc::vec![T::lit(f64::NAN); hull.triangles().len()],
+            wave_grid: alloc::vec![T::zero(); wave_grid_len(v)],
             counts: PieceCounts::default(),
             frame: PieceFrame::identity(),
             kept_for: (0, 0),
@@ -743,6 +814,7 @@ impl<T: Real> Scratch<T> {
             points_ws: &mut self.points_ws,
             water_velocities: &mut self.water_velocities,
             previous_flux: &mut self.previous_flux,
+            wave_grid: &mut self.wave_grid,
         }
     }
 
@@ -776,6 +848,7 @@ impl<T: Real> Scratch<T> {
             points_ws: &mut self.points_ws,
             water_velocities: &mut self.water_velocities,
             previous_flux: &mut self.previous_flux,
+            wave_grid: &mut self.wave_grid,
         };
         let mut pieces = PieceBuffers::new(hull, &mut self.blocks, &mut self.cut, &mut self.waterline)?;
         let result = compute(hull, input, &mut buffers, &mut pieces)?;

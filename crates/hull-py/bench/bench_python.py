@@ -58,9 +58,40 @@ def main() -> None:
             quats /= np.linalg.norm(quats, axis=1, keepdims=True)
             t_batch = per_call(lambda: solver.compute_batch(water, positions, quats, params=hs), 1)
             rows.append((f"Solver.compute_batch, {name}, per pose", n, t_batch / poses))
+    rows.extend(sea_batch())
     print(f"{'call':<45} {'triangles':>9} {'µs per call':>12} {'ns per triangle':>16}")
     for label, n, t in rows:
         print(f"{label:<45} {n:>9} {t * 1e6:>12.2f} {t * 1e9 / n:>16.2f}")
+
+
+def sea_batch() -> list[tuple[str, int, float]]:
+    """Issue 17's workload in the Python batch: the 9 478-triangle Wigley hull heeled 30°,
+    every force on, moving, in flat water and in the 32-component JONSWAP sea (Hs 2 m, Tp 7 s,
+    spreading 8) with linear pressure: the waves sampled on the step's grid by default."""
+    h = hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 60, 26)
+    n = len(h.triangles)
+    solver = hull.Solver(h)
+    poses = 200
+    rng = np.random.default_rng(2)
+    positions = np.column_stack([1.0 + rng.uniform(-0.5, 0.5, poses), rng.uniform(-0.05, 0.05, poses), np.full(poses, -2.0)])
+    heel = np.radians(30.0) + rng.uniform(-0.05, 0.05, poses)
+    quats = np.column_stack([np.sin(heel / 2), np.zeros(poses), np.zeros(poses), np.cos(heel / 2)])
+    velocities = np.tile([5.0, -0.5, 0.3], (poses, 1))
+    spins = np.tile([0.1, 0.2, 0.0], (poses, 1))
+    every = hull.Params(damping=True)
+    rows = []
+    for label, water in [
+        ("flat", hull.FlatWater()),
+        ("JONSWAP 32", hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32)),
+        ("JONSWAP 32, surface pressure", hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32, pressure="surface")),
+    ]:
+        def batch() -> object:
+            return solver.compute_batch(
+                water, positions, quats, linear_velocities=velocities, angular_velocities=spins, time=3.0, params=every
+            )
+
+        rows.append((f"compute_batch, Wigley, every force, {label}", n, min(per_call(batch, 1) for _ in range(3)) / poses))
+    return rows
 
 
 if __name__ == "__main__":

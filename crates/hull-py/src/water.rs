@@ -4,7 +4,7 @@
 use hull_core::nalgebra::{self, Point3, Vector3};
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
-    QUERY_LANES, SeaState, WaterSurface, WaveComponent, WavePressure,
+    QUERY_LANES, SampleRegion, SampledWaves, SeaState, WaterSurface, WaveComponent, WavePressure,
 };
 use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -112,6 +112,15 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
     }
     fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
         self.inner().pressure_heads(points, time, heads)
+    }
+    /// The waves' grid (the step's fast path in a sea), with the current added.
+    fn sample_grid<'d>(
+        &self,
+        region: &SampleRegion<T>,
+        time: T,
+        data: &'d mut [T],
+    ) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+        Ok(self.inner().sample_grid(region, time, data)?.map(|grid| grid.with_current(self.current)))
     }
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         self.inner().velocity(point, time) + self.current

@@ -15,6 +15,7 @@
 
 use nalgebra::{Point3, Vector2, Vector3};
 
+use super::sampled::{AiryGrid, SampleRegion, SampledWaves, WaveSampling, sample_airy};
 use super::{QUERY_LANES, WaterSurface, WavePressure, require};
 use crate::error::WaterError;
 use crate::{Real, trig};
@@ -151,11 +152,14 @@ pub struct AiryWaves<T, S> {
     mean_level: T,
     depth: Option<T>,
     pressure: WavePressure,
+    sampling: WaveSampling,
+    /// The largest wavenumber, rad/m: the grid's spacing comes from it.
+    max_wavenumber: T,
 }
 
 /// Above this `k D` the finite-depth profile equals the deep-water one to f64 rounding
 /// (`tanh(18) = 1 − 5e-16`), and `cosh` would only risk overflow.
-const DEEP_KD: f64 = 18.0;
+pub(crate) const DEEP_KD: f64 = 18.0;
 
 impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
     /// Waves made of `components` over `mean_level` (m), in water of `depth` (m below the
@@ -167,7 +171,33 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
             require(d.is_finite() && d > T::zero(), "depth", "must be finite and positive")?;
         }
         require_valid_components(components.as_ref())?;
-        Ok(Self { components, mean_level, depth, pressure: WavePressure::Linear })
+        let max_wavenumber = components.as_ref().iter().fold(T::zero(), |k, c| k.max(c.wavenumber));
+        Ok(Self {
+            components,
+            mean_level,
+            depth,
+            pressure: WavePressure::Linear,
+            sampling: WaveSampling::default(),
+            max_wavenumber,
+        })
+    }
+
+    /// Sets how the step evaluates the waves at the hull's vertices ([`WaveSampling`]: on a
+    /// grid around the body by default). Errors for a grid coarser than
+    /// [`WaveSampling::MIN_CELLS_PER_WAVELENGTH`].
+    pub fn with_sampling(mut self, sampling: WaveSampling) -> Result<Self, WaterError> {
+        require(
+            sampling.is_valid(),
+            "sampling",
+            "a grid needs at least 8 cells per wavelength (WaveSampling::MIN_CELLS_PER_WAVELENGTH)",
+        )?;
+        self.sampling = sampling;
+        Ok(self)
+    }
+
+    /// How the step evaluates the waves ([`WaveSampling`]).
+    pub fn sampling(&self) -> WaveSampling {
+        self.sampling
     }
 
     /// Sets the pressure model ([`WavePressure`]; linear theory's by default).
@@ -296,6 +326,26 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         for l in 0..QUERY_LANES {
             out[l] = Vector3::new(u[0][l], u[1][l], u[2][l]);
         }
+    }
+
+    /// On a grid around the body when [`AiryWaves::sampling`] asks for one and it is cheaper
+    /// than the direct sums (see [`WaveSampling`]).
+    fn sample_grid<'d>(
+        &self,
+        region: &SampleRegion<T>,
+        time: T,
+        data: &'d mut [T],
+    ) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+        let WaveSampling::Grid { cells_per_wavelength } = self.sampling else { return Ok(None) };
+        let waves = AiryGrid {
+            components: self.components.as_ref(),
+            mean_level: self.mean_level,
+            depth: self.depth,
+            pressure: self.pressure,
+            cells_per_wavelength,
+            max_wavenumber: self.max_wavenumber,
+        };
+        sample_airy(&waves, self, region, time, data)
     }
 
     /// Linear theory's pressure under the surface (with [`WavePressure::Linear`]): the

@@ -11,6 +11,7 @@
 //! | [`SeaState`] | JONSWAP / Pierson–Moskowitz spectra sampled into [`AiryWaves`] |
 //! | [`HeightField`] | a caller-filled grid that follows the body |
 //! | [`WithCurrent`] | any surface plus a uniform current |
+//! | [`SampledWaves`] | Airy waves sampled once per step on a grid around the body ([`WaveSampling`], the step's default in a sea) |
 
 use nalgebra::{Point3, Vector3};
 
@@ -21,6 +22,7 @@ mod airy;
 mod flat;
 mod gerstner;
 mod height_field;
+mod sampled;
 mod spectrum;
 
 pub use airy::{AiryWaves, WaveComponent, dispersion_wavenumber};
@@ -28,6 +30,7 @@ pub use airy::{AiryWaves, WaveComponent, dispersion_wavenumber};
 pub use flat::FlatWater;
 pub use gerstner::{GerstnerWaves, MAX_NEWTON_STEPS as GERSTNER_MAX_NEWTON_STEPS, MAX_SLOPE as GERSTNER_MAX_SLOPE};
 pub use height_field::{EdgePolicy, HeightField};
+pub use sampled::{SampleRegion, SampledWaves, WaveSampling};
 pub use spectrum::{SeaState, Spectrum};
 
 /// Points per call of [`WaterSurface::elevation_lanes`].
@@ -122,6 +125,22 @@ pub trait WaterSurface<T: Real> {
             out[..chunk.len()].copy_from_slice(&lanes[..chunk.len()]);
         }
         Ok(())
+    }
+
+    /// Samples the surface once for a step on a grid over `region` at `time`, in `data` (the
+    /// step's scratch, [`StepBuffers::wave_grid`](crate::step::StepBuffers::wave_grid)):
+    /// `Some` view that the step then queries instead of this surface, or `None` to be
+    /// queried directly (the default; also when the grid would not be cheaper or does not
+    /// fit). The view's answers are this surface's to the accuracy it documents
+    /// ([`WaveSampling`] for [`AiryWaves`]). A surface that wraps another should forward it.
+    fn sample_grid<'d>(
+        &self,
+        region: &SampleRegion<T>,
+        time: T,
+        data: &'d mut [T],
+    ) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+        let _ = (region, time, data);
+        Ok(None)
     }
 
     /// The velocity of the water at a world point at or under the surface, m/s: the
@@ -236,6 +255,15 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
         (**self).pressure_heads(points, time, heads)
     }
     #[inline]
+    fn sample_grid<'d>(
+        &self,
+        region: &SampleRegion<T>,
+        time: T,
+        data: &'d mut [T],
+    ) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+        (**self).sample_grid(region, time, data)
+    }
+    #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
         (**self).velocity(point, time)
     }
@@ -322,6 +350,16 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     #[inline]
     fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
         self.water.pressure_heads(points, time, heads)
+    }
+    /// The wrapped surface's grid, with the current added to its velocities.
+    #[inline]
+    fn sample_grid<'d>(
+        &self,
+        region: &SampleRegion<T>,
+        time: T,
+        data: &'d mut [T],
+    ) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+        Ok(self.water.sample_grid(region, time, data)?.map(|grid| grid.with_current(self.current)))
     }
     #[inline]
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {

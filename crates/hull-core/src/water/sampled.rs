@@ -1,0 +1,724 @@
+//! Waves sampled once per step on a grid around the body, and read back per vertex.
+//!
+//! A sea of `N` components costs `N` sines, cosines and exponentials per vertex and per
+//! quantity when it is summed at every vertex ([`WaveSampling::Direct`]). The seed's
+//! WaterController samples the sea on a grid that follows the boat instead; here the step
+//! does the same in its scratch ([`WaveSampling::Grid`], the default): the components are
+//! summed on the nodes of a world-aligned grid over the body's bounding box, at a few
+//! depths, and each vertex interpolates.
+//!
+//! - **Horizontally**, nodes `h = λ_min / c` apart (`λ_min` the shortest component's
+//!   wavelength, `c` = [`WaveSampling::Grid::cells_per_wavelength`]), on the world lattice
+//!   `(i h, j h)`: every body in the same sea reads the same function of `(x, z)`, and
+//!   bilinear interpolation between the four nodes of a vertex's cell. Its error on a
+//!   component of amplitude `a` is at most `a (k h)²/8`.
+//! - **In depth**, levels `Δ = 4 h` apart in the Wheeler-stretched depth `ζ` from the surface
+//!   down to the lowest point of the box, each holding the sum *and its derivative in `ζ`*
+//!   (analytic), and cubic Hermite interpolation between two levels: error at most about
+//!   `a (k Δ)⁴/384`.
+//! - **What is sampled**: the elevation `η`; with [`WavePressure::Linear`] the dynamic part
+//!   of the pressure head, `P(ζ) = Σ aᵢ Zᵢ(ζ) cos θᵢ` (the head is `h + (η − η̄) − P(ζ)`, as
+//!   summed at the vertex); when the step wants the water's velocity, the orbital velocity
+//!   of linear theory at each level. The heads and velocities read back follow the same
+//!   formulas as the direct sums, with the interpolated `η`.
+//!
+//! At the default 24 cells per wavelength the bounds are 0.9 % of the shortest component's
+//! amplitude for `η` and 0.3 % for the depth profile; longer components fare better by
+//! `(k/k_max)²`, and the forces, integrals over the hull, better still (`tests/wave_grid.rs`
+//! holds them within 1 % of the direct sums' on the benches' hulls, with the error falling
+//! fourfold per halving of `h`).
+//!
+//! The step samples only when it is cheaper than the direct sums (a cost model in
+//! [`SampleRegion`]'s terms: few components, or a body large against the shortest wave,
+//! stay direct) and the grid fits the scratch ([`crate::step::StepBuffers::wave_grid`]);
+//! otherwise, and for waters that do not sample ([`WaterSurface::sample_grid`]'s default),
+//! it sums at the vertices as before.
+
+use nalgebra::{Point3, Vector3};
+
+use super::airy::{DEEP_KD, WaveComponent, stretched_depth};
+use super::{QUERY_LANES, WaterSurface, WavePressure, widen_for_rounding};
+use crate::error::WaterError;
+use crate::{Real, trig};
+
+/// How waves that know their components ([`AiryWaves`](super::AiryWaves), and so a
+/// [`SeaState`](super::SeaState)'s) are evaluated at the hull's vertices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WaveSampling {
+    /// Every component summed at every vertex: exact, at `N` components × `V` vertices.
+    Direct,
+    /// Sampled once per step on a grid around the body and interpolated (see the module
+    /// docs for the error), when that is cheaper; the default, at
+    /// [`WaveSampling::DEFAULT_CELLS_PER_WAVELENGTH`].
+    Grid {
+        /// Grid cells per shortest wavelength, at least [`WaveSampling::MIN_CELLS_PER_WAVELENGTH`]:
+        /// the horizontal spacing is `λ_min / cells`, the depth levels four cells apart.
+        cells_per_wavelength: u16,
+    },
+}
+
+impl WaveSampling {
+    /// The default grid's cells per shortest wavelength.
+    pub const DEFAULT_CELLS_PER_WAVELENGTH: u16 = 32;
+    /// The coarsest grid accepted: 8 cells per wavelength (interpolation error up to 7.7 %
+    /// of a component's amplitude).
+    pub const MIN_CELLS_PER_WAVELENGTH: u16 = 8;
+
+    /// A grid of `cells_per_wavelength` cells per shortest wavelength; an error below
+    /// [`WaveSampling::MIN_CELLS_PER_WAVELENGTH`].
+    pub fn grid(cells_per_wavelength: u16) -> Result<Self, WaterError> {
+        super::require(
+            cells_per_wavelength >= Self::MIN_CELLS_PER_WAVELENGTH,
+            "cells_per_wavelength",
+            "must be at least 8 (WaveSampling::MIN_CELLS_PER_WAVELENGTH); use WaveSampling::Direct for exact sums",
+        )?;
+        Ok(Self::Grid { cells_per_wavelength })
+    }
+
+    /// Whether this is valid (a grid has at least the minimum cells per wavelength).
+    pub fn is_valid(&self) -> bool {
+        match *self {
+            Self::Direct => true,
+            Self::Grid { cells_per_wavelength } => cells_per_wavelength >= Self::MIN_CELLS_PER_WAVELENGTH,
+        }
+    }
+}
+
+impl Default for WaveSampling {
+    fn default() -> Self {
+        Self::Grid { cells_per_wavelength: Self::DEFAULT_CELLS_PER_WAVELENGTH }
+    }
+}
+
+/// Where the step will query the water, for [`WaterSurface::sample_grid`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleRegion<T: nalgebra::Scalar> {
+    /// The world box's lowest corner, m: every query point lies in the box (to rounding).
+    pub min: Point3<T>,
+    /// The world box's highest corner, m.
+    pub max: Point3<T>,
+    /// How many points will be queried (the hull's vertices): the direct sums' cost.
+    pub points: usize,
+    /// Whether the water's velocity will be asked too.
+    pub velocity: bool,
+}
+
+/// Cost units, about eight floating-point operations each, of the cost model that decides
+/// between the grid and the direct sums (measured on the benches' hulls, see BENCHMARKS.md).
+/// The direct sums, per point and component, for the elevation, the pressure and the velocity.
+const DIRECT_COST: usize = 12;
+/// A node and component: the phase's sine and cosine, and the elevation.
+const NODE_COST: usize = 5;
+/// The interpolation, per point.
+const READ_COST: usize = 36;
+
+/// The most quantities (levels × planes per level) a grid holds: more levels than this
+/// (a body reaching 16 levels down, 64 cells per shortest wavelength) is summed directly.
+const MAX_QUANTITIES: usize = 128;
+
+/// The quantities per depth level: the pressure's `P` and `P'`, then the velocity's
+/// `u_x, u_x', u_z, u_z'` (with `cos θ`) and `u_y, u_y'` (with `sin θ`).
+const PRESSURE_PLANES: usize = 2;
+const VELOCITY_PLANES: usize = 6;
+
+/// Waves sampled on a grid for one step ([`WaterSurface::sample_grid`]): a surface that
+/// answers from the samples, for the points of the region it was sampled for and its time.
+///
+/// Heights are bilinear in the cell; pressure heads and velocities bilinear in the cell and
+/// cubic (Hermite) between depth levels. Points outside the grid read its edge; a query at
+/// another time than the sampled one is [`WaterError::InvalidParameter`] (a velocity then
+/// NaN), as the samples hold one instant.
+#[derive(Clone, Copy, Debug)]
+pub struct SampledWaves<'d, T: nalgebra::Scalar> {
+    data: &'d [T],
+    /// World `(x, z)` of node `(0, 0)`, m.
+    origin: [T; 2],
+    spacing: T,
+    inverse_spacing: T,
+    /// Nodes along x and z (row-major in z), and the floats of a node's record.
+    nx: usize,
+    nz: usize,
+    record: usize,
+    levels: usize,
+    level_spacing: T,
+    inverse_level_spacing: T,
+    /// Planes per level, and where in a level the pressure's and the velocity's begin.
+    per_level: usize,
+    pressure: Option<usize>,
+    velocity: Option<usize>,
+    mean_level: T,
+    depth: Option<T>,
+    current: Vector3<T>,
+    time: T,
+    bounds: (T, T),
+}
+
+/// The grid's shape, before it is filled.
+struct Layout<T> {
+    origin: [T; 2],
+    spacing: T,
+    nx: usize,
+    nz: usize,
+}
+
+impl<T: Real> Layout<T> {
+    /// Nodes on the world lattice `(i h, j h)` covering the region's `(x, z)`, rows padded to
+    /// the lanes; `None` when that is not a finite grid of at most `max_nodes`.
+    fn cover(region: &SampleRegion<T>, spacing: T, max_nodes: usize) -> Option<Self> {
+        let h = spacing.to_f64();
+        let first = |lo: T| floor(lo.to_f64() / h);
+        let (i0, j0) = (first(region.min.x), first(region.min.z));
+        // One node past the last that the box reaches, so that rounding stays inside.
+        let count = |lo: f64, hi: T| (floor(hi.to_f64() / h) - lo) + 2.0;
+        let (nx, nz) = (count(i0, region.max.x), count(j0, region.max.z));
+        let fits = |n: f64| n.is_finite() && n >= 2.0 && n <= max_nodes as f64;
+        if !(fits(nx) && fits(nz) && fits(nx * nz)) {
+            return None;
+        }
+        let (nx, nz) = (nx as usize, nz as usize);
+        let origin = [T::lit(i0 * h), T::lit(j0 * h)];
+        if !(origin[0].is_finite() && origin[1].is_finite()) {
+            return None;
+        }
+        Some(Self { origin, spacing, nx, nz })
+    }
+
+    /// World `x` of the eight nodes from column `first` of a row.
+    #[inline(always)]
+    fn xs(&self, first: usize) -> [T; QUERY_LANES] {
+        core::array::from_fn(|l| self.origin[0] + T::of_i32((first + l) as i32) * self.spacing)
+    }
+
+    fn z(&self, row: usize) -> T {
+        self.origin[1] + T::of_i32(row as i32) * self.spacing
+    }
+}
+
+/// `⌊x⌋` in `f64`, with or without `std`.
+fn floor(x: f64) -> f64 {
+    nalgebra::ComplexField::floor(x)
+}
+
+/// What the Airy waves hand to [`sample_airy`].
+pub(crate) struct AiryGrid<'c, T: nalgebra::Scalar> {
+    pub(crate) components: &'c [WaveComponent<T>],
+    pub(crate) mean_level: T,
+    pub(crate) depth: Option<T>,
+    pub(crate) pressure: WavePressure,
+    pub(crate) cells_per_wavelength: u16,
+    pub(crate) max_wavenumber: T,
+}
+
+/// Samples Airy waves on a grid over `region` at `time` into `data`: `None` when the
+/// direct sums are cheaper or the grid does not fit `data`.
+pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
+    waves: &AiryGrid<'_, T>,
+    surface: &W,
+    region: &SampleRegion<T>,
+    time: T,
+    data: &'d mut [T],
+) -> Result<Option<SampledWaves<'d, T>>, WaterError> {
+    let n = waves.components.len();
+    let k_max = waves.max_wavenumber;
+    if n == 0 || k_max <= T::zero() || !(k_max.is_finite() && time.is_finite()) {
+        return Ok(None);
+    }
+    let direct = region.points.saturating_mul(n).saturating_mul(DIRECT_COST);
+    let spacing = T::two_pi() / (k_max * T::lit(f64::from(waves.cells_per_wavelength)));
+    // Even the elevation alone must be cheaper on the grid than at the points.
+    let max_nodes = direct.saturating_sub(region.points * READ_COST) / (n * NODE_COST);
+    // The cells' floor is float arithmetic, exact below 2²² nodes a side.
+    let max_nodes = max_nodes.min(data.len()).min(1 << 22);
+    let Some(layout) = Layout::cover(region, spacing, max_nodes) else { return Ok(None) };
+    // Node-major: each node's record is its elevation, then per level the planes' values,
+    // so that a vertex reads each corner's two levels as one run of memory.
+    let nodes = layout.nx * layout.nz;
+    if data.len() < nodes {
+        return Ok(None);
+    }
+    // The elevation on the nodes first (the surface's own lanes, the same bits as at a point
+    // there): its highest value bounds the depth the levels must reach. It goes to the
+    // first `nodes` entries for now, and to the records once their size is known.
+    let (mut lowest, mut highest) = (T::max_value().unwrap_or(T::zero()), T::min_value().unwrap_or(T::zero()));
+    for row in 0..layout.nz {
+        let z = [layout.z(row); QUERY_LANES];
+        for first in (0..layout.nx).step_by(QUERY_LANES) {
+            let mut out = [T::zero(); QUERY_LANES];
+            surface.elevation_lanes(&layout.xs(first), &z, time, &mut out)?;
+            let count = QUERY_LANES.min(layout.nx - first);
+            data[row * layout.nx + first..][..count].copy_from_slice(&out[..count]);
+            for &e in &out[..count] {
+                lowest = lowest.min(e);
+                highest = highest.max(e);
+            }
+        }
+    }
+    if !(lowest.is_finite() && highest.is_finite()) {
+        return Ok(None);
+    }
+    let pressure = waves.pressure == WavePressure::Linear;
+    let per_level = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { VELOCITY_PLANES } else { 0 };
+    let level_spacing = T::lit(4.0) * spacing;
+    let levels = match per_level {
+        0 => 0,
+        _ => {
+            let deepest = stretched_depth(region.min.y - highest, highest - waves.mean_level, waves.depth);
+            let reach = (-deepest / level_spacing).to_f64();
+            if !reach.is_finite() {
+                return Ok(None);
+            }
+            (floor(reach) + 2.0).min(1e9) as usize
+        }
+    };
+    // The cost model and the room: the records, and a table of each component's
+    // coefficients per level.
+    let grid_cost = nodes.saturating_mul(n).saturating_mul(NODE_COST + levels) + region.points * READ_COST;
+    let quantities = levels * per_level;
+    let record = 1 + quantities;
+    let table = n.saturating_mul(quantities);
+    let records = nodes.saturating_mul(record);
+    if grid_cost >= direct || quantities > MAX_QUANTITIES || data.len() < records.saturating_add(table) {
+        return Ok(None);
+    }
+    // The elevations to their records, from the last node back (a record never lies below
+    // the entry it is moved from).
+    for node in (0..nodes).rev() {
+        data[node * record] = data[node];
+    }
+    let (records_data, rest) = data.split_at_mut(records);
+    let table_data = &mut rest[..table];
+    fill_table(waves, levels, level_spacing, pressure, region.velocity, table_data);
+    let cos_planes = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { 4 } else { 0 };
+    // Per row and run of eight nodes: every component's sums into `sums` (by quantity, then
+    // lane: vector code), then out to the eight records.
+    let mut sums = [[T::zero(); QUERY_LANES]; MAX_QUANTITIES];
+    for row in (0..layout.nz).filter(|_| quantities > 0) {
+        let z = layout.z(row);
+        for first in (0..layout.nx).step_by(QUERY_LANES) {
+            let x = layout.xs(first);
+            let sums = &mut sums[..quantities];
+            for s in sums.iter_mut() {
+                *s = [T::zero(); QUERY_LANES];
+            }
+            for (c, coefficients) in waves.components.iter().zip(table_data.chunks_exact(quantities)) {
+                let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z, time));
+                let (sin, cos) = trig::sin_cos_lanes(&theta);
+                for (level_sums, level_coefficients) in
+                    sums.chunks_exact_mut(per_level).zip(coefficients.chunks_exact(per_level))
+                {
+                    let (with_cos, with_sin) = level_sums.split_at_mut(cos_planes);
+                    let (cos_coefficients, sin_coefficients) = level_coefficients.split_at(cos_planes);
+                    accumulate(with_cos, cos_coefficients, &cos);
+                    accumulate(with_sin, sin_coefficients, &sin);
+                }
+            }
+            for l in 0..QUERY_LANES.min(layout.nx - first) {
+                let out = &mut records_data[(row * layout.nx + first + l) * record + 1..][..quantities];
+                for (o, sum) in out.iter_mut().zip(sums.iter()) {
+                    *o = sum[l];
+                }
+            }
+        }
+    }
+    let data: &'d [T] = records_data;
+    let bounds = widen_for_rounding(lowest, highest, lowest.abs().max(highest.abs()), 4);
+    Ok(Some(SampledWaves {
+        data,
+        origin: layout.origin,
+        spacing,
+        inverse_spacing: T::one() / spacing,
+        nx: layout.nx,
+        nz: layout.nz,
+        record,
+        levels,
+        level_spacing,
+        inverse_level_spacing: T::one() / level_spacing,
+        per_level,
+        pressure: pressure.then_some(0),
+        velocity: region.velocity.then_some(if pressure { PRESSURE_PLANES } else { 0 }),
+        mean_level: waves.mean_level,
+        depth: waves.depth,
+        current: Vector3::zeros(),
+        time,
+        bounds,
+    }))
+}
+
+/// `sums[q] += coefficients[q] · wave`, lane by lane.
+#[inline(always)]
+fn accumulate<T: Real>(sums: &mut [[T; QUERY_LANES]], coefficients: &[T], wave: &[T; QUERY_LANES]) {
+    for (sum, &coefficient) in sums.iter_mut().zip(coefficients) {
+        for l in 0..QUERY_LANES {
+            sum[l] += coefficient * wave[l];
+        }
+    }
+}
+
+/// Each component's coefficients per level `ζ_m = −m Δ`, in the planes' order: `a Z`,
+/// `a Z'` for the pressure, `a ω Z_h d_x`, its derivative, `a ω Z_h d_z`, its derivative,
+/// `a ω Z_v` and its derivative for the velocity, with the profiles of
+/// [`AiryWaves`](super::AiryWaves) (deep water `Z = Z_h = Z_v = e^{kζ}`; over depth `D`,
+/// `cosh(k(ζ+D))/cosh(kD)`, `cosh(k(ζ+D))/sinh(kD)` and `sinh(k(ζ+D))/sinh(kD)`).
+fn fill_table<T: Real>(
+    waves: &AiryGrid<'_, T>,
+    levels: usize,
+    level_spacing: T,
+    pressure: bool,
+    velocity: bool,
+    table: &mut [T],
+) {
+    let mut out = table.iter_mut();
+    let mut put = |v: T| {
+        if let Some(slot) = out.next() {
+            *slot = v;
+        }
+    };
+    for c in waves.components {
+        let (a, k, aw) = (c.amplitude, c.wavenumber, c.amplitude * c.angular_frequency);
+        let finite = waves.depth.filter(|&d| (k * d).to_f64() <= DEEP_KD);
+        for m in 0..levels {
+            let zeta = -T::of_i32(m as i32) * level_spacing;
+            // (pressure profile, its slope, horizontal, its slope, vertical, its slope).
+            let (zp, dzp, zh, dzh, zv, dzv) = match finite {
+                None => {
+                    let e = trig::exp_nonpositive(k * zeta);
+                    (e, k * e, e, k * e, e, k * e)
+                }
+                Some(d) => {
+                    let arg = k * (zeta + d);
+                    let (ch, sh) = (arg.cosh(), arg.sinh());
+                    let (ckd, skd) = ((k * d).cosh(), (k * d).sinh());
+                    (ch / ckd, k * sh / ckd, ch / skd, k * sh / skd, sh / skd, k * ch / skd)
+                }
+            };
+            if pressure {
+                put(a * zp);
+                put(a * dzp);
+            }
+            if velocity {
+                put(aw * zh * c.direction.x);
+                put(aw * dzh * c.direction.x);
+                put(aw * zh * c.direction.y);
+                put(aw * dzh * c.direction.y);
+                put(aw * zv);
+                put(aw * dzv);
+            }
+        }
+    }
+}
+
+/// A point's cell: where its four nodes' records begin (`(i, j)`, `(i+1, j)`, `(i, j+1)`,
+/// `(i+1, j+1)`) and their bilinear weights.
+#[derive(Clone, Copy)]
+struct Cell<T> {
+    records: [usize; 4],
+    weights: [T; 4],
+}
+
+/// Cubic Hermite on `[0, 1]` from the values `p0, p1` and slopes in `ζ` `s0, s1` at its
+/// ends, one level `Δ` apart downwards (`dζ/dt = −Δ`).
+#[inline(always)]
+fn hermite<T: Real>(t: T, spacing: T, p0: T, s0: T, p1: T, s1: T) -> T {
+    let (t2, t3) = (t * t, t * t * t);
+    let (two, three) = (T::lit(2.0), T::lit(3.0));
+    let h00 = two * t3 - three * t2 + T::one();
+    let h01 = three * t2 - two * t3;
+    let h10 = t3 - two * t2 + t;
+    let h11 = t3 - t2;
+    h00 * p0 + h01 * p1 - spacing * (h10 * s0 + h11 * s1)
+}
+
+impl<'d, T: Real> SampledWaves<'d, T> {
+    /// The same samples with a uniform `current` (m/s) added to every velocity
+    /// ([`WithCurrent`](super::WithCurrent) forwards the sampling through this).
+    pub fn with_current(mut self, current: Vector3<T>) -> Self {
+        self.current += current;
+        self
+    }
+
+    /// Nodes along x and z, and their spacing (m).
+    pub fn shape(&self) -> (usize, usize, T) {
+        (self.nx, self.nz, self.spacing)
+    }
+
+    /// Depth levels sampled (0 when neither pressure nor velocity needs them), and their
+    /// spacing in the stretched depth (m).
+    pub fn levels(&self) -> (usize, T) {
+        (self.levels, self.level_spacing)
+    }
+
+    /// The cell of `(x, z)`, clamped to the grid.
+    #[inline(always)]
+    fn cell(&self, x: T, z: T) -> Cell<T> {
+        let zero = T::zero();
+        let last = |n: usize| T::of_i32(n as i32 - 1);
+        // NaN goes to the edge too (`max` and `min` return the other operand); the callers
+        // keep a NaN point's answer NaN.
+        let u = ((x - self.origin[0]) * self.inverse_spacing).max(zero).min(last(self.nx));
+        let v = ((z - self.origin[1]) * self.inverse_spacing).max(zero).min(last(self.nz));
+        let i = u.floor_to_i32_in_range().min(self.nx as i32 - 2);
+        let j = v.floor_to_i32_in_range().min(self.nz as i32 - 2);
+        let fu = u - T::of_i32(i);
+        let fv = v - T::of_i32(j);
+        let (gu, gv) = (T::one() - fu, T::one() - fv);
+        let first = (j as usize * self.nx + i as usize) * self.record;
+        let next_row = self.nx * self.record;
+        Cell {
+            records: [first, first + self.record, first + next_row, first + next_row + self.record],
+            weights: [gu * gv, fu * gv, gu * fv, fu * fv],
+        }
+    }
+
+    /// `N` consecutive values of the records from `offset`, interpolated in `cell`.
+    #[inline(always)]
+    fn read<const N: usize>(&self, offset: usize, cell: &Cell<T>) -> [T; N] {
+        let mut out = [T::zero(); N];
+        for (&at, &w) in cell.records.iter().zip(&cell.weights) {
+            let values: &[T; N] = self.data[at + offset..at + offset + N].try_into().expect("N values");
+            for q in 0..N {
+                out[q] += w * values[q];
+            }
+        }
+        out
+    }
+
+    /// The level above `zeta` (≤ 0), and the position `t ∈ [0, 1]` down to the next.
+    #[inline(always)]
+    fn level(&self, zeta: T) -> (usize, T) {
+        let s = (-zeta * self.inverse_level_spacing).max(T::zero()).min(T::of_i32(self.levels as i32 - 1));
+        let m = s.floor_to_i32_in_range().min(self.levels as i32 - 2).max(0);
+        (m as usize, (s - T::of_i32(m)).min(T::one()))
+    }
+
+    /// Where level `m`'s values begin in a record.
+    #[inline(always)]
+    fn level_offset(&self, m: usize) -> usize {
+        1 + m * self.per_level
+    }
+
+    /// [`SampledWaves::cell`] of eight points, the arithmetic in lanes (vector code).
+    #[inline(always)]
+    fn cells_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+    ) -> ([[usize; 4]; QUERY_LANES], [[T; QUERY_LANES]; 4]) {
+        let zero = T::zero();
+        let (last_u, last_v) = (T::of_i32(self.nx as i32 - 1), T::of_i32(self.nz as i32 - 1));
+        let (last_i, last_j) = (self.nx as i32 - 2, self.nz as i32 - 2);
+        let (mut fu, mut fv) = ([zero; QUERY_LANES], [zero; QUERY_LANES]);
+        let (mut i, mut j) = ([0i32; QUERY_LANES], [0i32; QUERY_LANES]);
+        for l in 0..QUERY_LANES {
+            let u = ((x[l] - self.origin[0]) * self.inverse_spacing).max(zero).min(last_u);
+            let v = ((z[l] - self.origin[1]) * self.inverse_spacing).max(zero).min(last_v);
+            i[l] = u.floor_to_i32_in_range().min(last_i);
+            j[l] = v.floor_to_i32_in_range().min(last_j);
+            fu[l] = u - T::of_i32(i[l]);
+            fv[l] = v - T::of_i32(j[l]);
+        }
+        let mut weights = [[zero; QUERY_LANES]; 4];
+        for l in 0..QUERY_LANES {
+            let (gu, gv) = (T::one() - fu[l], T::one() - fv[l]);
+            weights[0][l] = gu * gv;
+            weights[1][l] = fu[l] * gv;
+            weights[2][l] = gu * fv[l];
+            weights[3][l] = fu[l] * fv[l];
+        }
+        let next_row = self.nx * self.record;
+        let records = core::array::from_fn(|l| {
+            let first = (j[l] as usize * self.nx + i[l] as usize) * self.record;
+            [first, first + self.record, first + next_row, first + next_row + self.record]
+        });
+        (records, weights)
+    }
+
+    /// [`SampledWaves::level`] of eight depths, in lanes.
+    #[inline(always)]
+    fn levels_lanes(&self, zeta: &[T; QUERY_LANES]) -> ([usize; QUERY_LANES], [T; QUERY_LANES]) {
+        let (last, last_m) = (T::of_i32(self.levels as i32 - 1), self.levels as i32 - 2);
+        let (mut m, mut t) = ([0i32; QUERY_LANES], [T::zero(); QUERY_LANES]);
+        for l in 0..QUERY_LANES {
+            let s = (-zeta[l] * self.inverse_level_spacing).max(T::zero()).min(last);
+            m[l] = s.floor_to_i32_in_range().min(last_m).max(0);
+            t[l] = (s - T::of_i32(m[l])).min(T::one());
+        }
+        (m.map(|m| m as usize), t)
+    }
+
+    /// `N` values from `offset` of two levels (`offset` and one level down) at eight points,
+    /// interpolated in their cells: `(upper[q][l], lower[q][l])`.
+    #[inline(always)]
+    fn read_levels_lanes<const N: usize>(
+        &self,
+        offsets: &[usize; QUERY_LANES],
+        records: &[[usize; 4]; QUERY_LANES],
+        weights: &[[T; QUERY_LANES]; 4],
+    ) -> ([[T; QUERY_LANES]; N], [[T; QUERY_LANES]; N]) {
+        let (mut upper, mut lower) = ([[T::zero(); QUERY_LANES]; N], [[T::zero(); QUERY_LANES]; N]);
+        for l in 0..QUERY_LANES {
+            for c in 0..4 {
+                let at = records[l][c] + offsets[l];
+                let w = weights[c][l];
+                let run = &self.data[at..at + self.per_level + N];
+                for q in 0..N {
+                    upper[q][l] += w * run[q];
+                    lower[q][l] += w * run[self.per_level + q];
+                }
+            }
+        }
+        (upper, lower)
+    }
+
+    /// [`hermite`] in lanes.
+    #[inline(always)]
+    fn hermite_lanes(
+        &self,
+        t: &[T; QUERY_LANES],
+        (p0, s0): (&[T; QUERY_LANES], &[T; QUERY_LANES]),
+        (p1, s1): (&[T; QUERY_LANES], &[T; QUERY_LANES]),
+    ) -> [T; QUERY_LANES] {
+        let mut out = [T::zero(); QUERY_LANES];
+        for l in 0..QUERY_LANES {
+            out[l] = hermite(t[l], self.level_spacing, p0[l], s0[l], p1[l], s1[l]);
+        }
+        out
+    }
+
+    fn check_time(&self, time: T) -> Result<(), WaterError> {
+        super::require(
+            time == self.time,
+            "time",
+            "sampled waves answer only at the time they were sampled at (sample again)",
+        )
+    }
+
+    #[inline(always)]
+    fn elevation_in(&self, x: T, z: T) -> T {
+        self.read::<1>(0, &self.cell(x, z))[0]
+    }
+
+    /// The velocity at a point `height` above the surface, from the samples.
+    #[inline(always)]
+    fn velocity_in(&self, x: T, y: T, z: T, height: T) -> Vector3<T> {
+        let Some(offset) = self.velocity else { return Vector3::repeat(T::lit(f64::NAN)) };
+        let cell = self.cell(x, z);
+        let eta = (y - self.mean_level) - height;
+        let (m, t) = self.level(stretched_depth(height, eta, self.depth));
+        let at = self.level_offset(m) + offset;
+        let upper = self.read::<VELOCITY_PLANES>(at, &cell);
+        let lower = self.read::<VELOCITY_PLANES>(at + self.per_level, &cell);
+        let d = self.level_spacing;
+        let u = |q: usize| hermite(t, d, upper[q], upper[q + 1], lower[q], lower[q + 1]);
+        Vector3::new(u(0), u(4), u(2)) + self.current
+    }
+}
+
+impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
+    /// Bilinear in the cell; NaN at a non-finite point (as the direct sums give).
+    fn elevation(&self, x: T, z: T, time: T) -> Result<T, WaterError> {
+        self.check_time(time)?;
+        Ok(if x.is_finite() && z.is_finite() { self.elevation_in(x, z) } else { T::lit(f64::NAN) })
+    }
+
+    /// Bilinear in the cell, lane by lane; a non-finite point gives a non-finite elevation.
+    #[inline]
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.check_time(time)?;
+        let (records, weights) = self.cells_lanes(x, z);
+        for l in 0..QUERY_LANES {
+            let [a, b, c, d] = records[l].map(|at| self.data[at]);
+            let e = weights[0][l] * a + weights[1][l] * b + weights[2][l] * c + weights[3][l] * d;
+            // A non-finite coordinate reads the edge; answer NaN, as the direct sums would.
+            out[l] = if x[l].is_finite() & z[l].is_finite() { e } else { T::lit(f64::NAN) };
+        }
+        Ok(())
+    }
+
+    /// The head `h + (η − η̄) − P(ζ)` under the surface, as the direct sums with the
+    /// sampled `P` (nothing with the surface-following pressure).
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.check_time(time)?;
+        let Some(offset) = self.pressure else { return Ok(()) };
+        let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| heads[l] < T::zero() && heads[l].is_finite());
+        if !wet.iter().any(|&w| w) {
+            return Ok(());
+        }
+        // Every lane in vector code, the dry ones at the surface; only the wet take the head.
+        let eta: [T; QUERY_LANES] = core::array::from_fn(|l| (y[l] - self.mean_level) - heads[l]);
+        let zeta: [T; QUERY_LANES] = core::array::from_fn(|l| match wet[l] {
+            true => stretched_depth(heads[l], eta[l], self.depth),
+            false => T::zero(),
+        });
+        let (records, weights) = self.cells_lanes(x, z);
+        let (m, t) = self.levels_lanes(&zeta);
+        let offsets = m.map(|m| self.level_offset(m) + offset);
+        let (upper, lower) = self.read_levels_lanes::<PRESSURE_PLANES>(&offsets, &records, &weights);
+        let dynamic = self.hermite_lanes(&t, (&upper[0], &upper[1]), (&lower[0], &lower[1]));
+        for l in 0..QUERY_LANES {
+            if wet[l] {
+                heads[l] = ((heads[l] + eta[l]) - dynamic[l]).min(T::zero());
+            }
+        }
+        Ok(())
+    }
+
+    fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
+        if time != self.time {
+            return Vector3::repeat(T::lit(f64::NAN));
+        }
+        let height = point.y - self.elevation_in(point.x, point.z);
+        self.velocity_in(point.x, point.y, point.z, height)
+    }
+
+    fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
+        if time != self.time {
+            return Vector3::repeat(T::lit(f64::NAN));
+        }
+        self.velocity_in(point.x, point.y, point.z, height)
+    }
+
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        let Some(offset) = self.velocity.filter(|_| time == self.time) else {
+            *out = [Vector3::repeat(T::lit(f64::NAN)); QUERY_LANES];
+            return;
+        };
+        let zeta: [T; QUERY_LANES] =
+            core::array::from_fn(|l| stretched_depth(heights[l], (y[l] - self.mean_level) - heights[l], self.depth));
+        let (records, weights) = self.cells_lanes(x, z);
+        let (m, t) = self.levels_lanes(&zeta);
+        let offsets = m.map(|m| self.level_offset(m) + offset);
+        let (upper, lower) = self.read_levels_lanes::<VELOCITY_PLANES>(&offsets, &records, &weights);
+        let u = |q: usize| self.hermite_lanes(&t, (&upper[q], &upper[q + 1]), (&lower[q], &lower[q + 1]));
+        let (ux, uz, uy) = (u(0), u(2), u(4));
+        for l in 0..QUERY_LANES {
+            out[l] = Vector3::new(ux[l], uy[l], uz[l]) + self.current;
+        }
+    }
+
+    /// The lowest and highest sampled elevation, widened for the interpolation's rounding:
+    /// tighter than the waves' own `η̄ ± Σ aᵢ`, so more dry blocks are skipped.
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        Some(self.bounds)
+    }
+}
