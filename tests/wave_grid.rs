@@ -70,6 +70,20 @@ fn waves64(n: usize) -> Waves<f64> {
     AiryWaves::new(components, 0.0, None).unwrap()
 }
 
+/// A 200 m Wigley hull (12 m beam, 6 m draft and freeboard, 9 478 triangles).
+fn long_wigley() -> OwnedHull<f64> {
+    let hull = hull_core::shapes::wigley(200.0f64, 12.0, 6.0, 6.0, 60, 26).unwrap();
+    OwnedHull::new(hull.vertices().to_vec(), hull.triangles().to_vec()).unwrap()
+}
+
+/// Eight components of 40 to 75 m along and across a long hull.
+fn long_waves() -> Waves<f64> {
+    let components = (0..8)
+        .map(|k| WaveComponent::new(0.5, 40.0 + 5.0 * k as f64, 0.4 * k as f64, k as f64, None, 9.81).unwrap())
+        .collect();
+    AiryWaves::new(components, 0.0, None).unwrap()
+}
+
 /// [`bench_sea`] in f64.
 fn sea64() -> Waves<f64> {
     SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).airy::<f64>(32).unwrap()
@@ -115,6 +129,8 @@ fn the_benches_hulls_feel_the_direct_forces_within_one_percent() {
         ("sphere, 32 Airy", icosphere(5), waves64(32), heeled_pose(), 2.0),
         ("Wigley, JONSWAP", wigley_hull(), sea64(), wigley_heeled(), 10.0),
         ("sphere, JONSWAP", icosphere(5), sea64(), heeled_pose(), 2.0),
+        // Rows of hundreds of nodes: the phases' walk along them restarts from direct values.
+        ("200 m Wigley, 40–75 m waves", long_wigley(), long_waves(), wigley_heeled(), 200.0),
     ];
     for (name, hull, waves, pose, size) in &cases {
         for terms in [None, Some(every_force::<f64>())] {

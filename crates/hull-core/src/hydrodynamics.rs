@@ -595,19 +595,20 @@ fn interpolate<T: Real>(
     vertices: [usize; 3],
     point: &Vector3<T>,
 ) -> Vector3<T> {
-    let [ua, ub, uc] = vertices.map(|i| velocities[i]);
-    let mean = (ua + ub + uc) / T::lit(3.0);
+    let [ua, ub, uc] = [velocities[vertices[0]], velocities[vertices[1]], velocities[vertices[2]]];
     let (e1, e2, q) = (b - a, c - a, point - a);
     let (g11, g12, g22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
-    // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean.
+    // |e₁ × e₂|² = det: a degenerate triangle falls back to the corner mean. One division:
+    // they are the slow instructions of this per-piece path.
     let det = g11 * g22 - g12 * g12;
     if det > T::zero() {
         let (q1, q2) = (q.dot(&e1), q.dot(&e2));
-        let wb = (g22 * q1 - g12 * q2) / det;
-        let wc = (g11 * q2 - g12 * q1) / det;
+        let inverse = T::one() / det;
+        let wb = (g22 * q1 - g12 * q2) * inverse;
+        let wc = (g11 * q2 - g12 * q1) * inverse;
         ua + (ub - ua) * wb + (uc - ua) * wc
     } else {
-        mean
+        (ua + ub + uc) * T::lit(1.0 / 3.0)
     }
 }
 
@@ -835,8 +836,10 @@ impl<'a, T: Real> HydrodynamicPass<'a, T> {
             }
             WaterVelocity::PerVertex(velocities) => {
                 for l in (0..LANES).filter(|&l| whole[l] != zero) {
-                    let [ua, ub, uc] = [0, 1, 2].map(|c| velocities[block.vertices[c][l] as usize]);
-                    let u = (ua + ub + uc) / T::lit(3.0);
+                    let corner = |c: usize| velocities[block.vertices[c][l] as usize];
+                    // The corners' mean by a product: a division per lane and component would
+                    // be this loop's slowest instruction.
+                    let u = (corner(0) + corner(1) + corner(2)) * T::lit(1.0 / 3.0);
                     (water[0][l], water[1][l], water[2][l]) = (u.x, u.y, u.z);
                 }
             }

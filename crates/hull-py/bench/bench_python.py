@@ -67,7 +67,8 @@ def main() -> None:
 def sea_batch() -> list[tuple[str, int, float]]:
     """Issue 17's workload in the Python batch: the 9 478-triangle Wigley hull heeled 30°,
     every force on, moving, in flat water and in the 32-component JONSWAP sea (Hs 2 m, Tp 7 s,
-    spreading 8) with linear pressure: the waves sampled on the step's grid by default."""
+    spreading 8) with linear pressure: the waves sampled on the step's grid by default, and
+    summed at every vertex (``sampling="direct"``)."""
     h = hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 60, 26)
     n = len(h.triangles)
     solver = hull.Solver(h)
@@ -84,6 +85,7 @@ def sea_batch() -> list[tuple[str, int, float]]:
         ("flat", hull.FlatWater()),
         ("JONSWAP 32", hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32)),
         ("JONSWAP 32, surface pressure", hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32, pressure="surface")),
+        ("JONSWAP 32, summed at every vertex", hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32, sampling="direct")),
     ]:
         def batch() -> object:
             return solver.compute_batch(

@@ -4,7 +4,7 @@
 use hull_core::nalgebra::{self, Point3, Vector3};
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
-    QUERY_LANES, SampleRegion, SampledWaves, SeaState, WaterSurface, WaveComponent, WavePressure,
+    QUERY_LANES, SampleRegion, SampledWaves, SeaState, WaterSurface, WaveComponent, WavePressure, WaveSampling,
 };
 use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -54,6 +54,8 @@ pub struct WaterSpec {
     pub gravity: f64,
     /// The pressure model of waves (ignored by flat water and grids).
     pub pressure: WavePressure,
+    /// How the step evaluates Airy waves and seas (ignored by the other surfaces).
+    pub sampling: WaveSampling,
 }
 
 /// Any of the surfaces, in `T`, with its current.
@@ -168,14 +170,15 @@ impl WaterSpec {
             WaterKind::Flat { level } => Surface::Flat(CoreFlat::new(T::lit(*level))),
             WaterKind::Airy { components: c, depth, mean_level } => Surface::Airy(
                 CoreAiry::new(components(c, *depth, self.gravity)?, T::lit(*mean_level), depth.map(T::lit))?
-                    .with_pressure(self.pressure),
+                    .with_pressure(self.pressure)
+                    .with_sampling(self.sampling)?,
             ),
             WaterKind::Gerstner { components: c, steepness, mean_level } => Surface::Gerstner(
                 CoreGerstner::new(components(c, None, self.gravity)?, T::lit(*mean_level), T::lit(*steepness))?
                     .with_pressure(self.pressure),
             ),
             WaterKind::Sea { state, components } => {
-                Surface::Airy(state.airy::<T>(*components)?.with_pressure(self.pressure))
+                Surface::Airy(state.airy::<T>(*components)?.with_pressure(self.pressure).with_sampling(self.sampling)?)
             }
             WaterKind::Grid { nx, nz, origin, spacing, heights, velocities, clamp } => {
                 let origin = [T::lit(origin[0]), T::lit(origin[1])];
@@ -272,13 +275,37 @@ impl Water {
             Some(c) => vec3(c, "current")?,
             None => Vector3::zeros(),
         };
-        Self::from_spec(WaterSpec { kind, density, current, gravity, pressure })
+        Self::from_spec(WaterSpec { kind, density, current, gravity, pressure, sampling: WaveSampling::default() })
     }
 
     /// The water of a description (its values checked by building it).
     pub fn from_spec(spec: WaterSpec) -> PyResult<Self> {
         let surface = spec.build::<f64>().map_err(water_err)?;
         Ok(Self { spec, surface })
+    }
+
+    /// The same waves evaluated as `sampling` names: `"grid"` (sampled once per step on a grid
+    /// around the body, the default) or `"direct"` (every component summed at every vertex).
+    pub fn with_sampling(mut self, sampling: &str) -> PyResult<Self> {
+        self.spec.sampling = match sampling {
+            "grid" => WaveSampling::default(),
+            "direct" => WaveSampling::Direct,
+            other => {
+                return Err(argument(format!(
+                    "sampling: expected \"grid\" (sampled once per step around the body, the default) or \
+                     \"direct\" (every component at every vertex), got {other:?}"
+                )));
+            }
+        };
+        Self::from_spec(self.spec)
+    }
+
+    /// The sampling's name (`"grid"` or `"direct"`).
+    pub fn sampling_name(&self) -> &'static str {
+        match self.spec.sampling {
+            WaveSampling::Direct => "direct",
+            WaveSampling::Grid { .. } => "grid",
+        }
     }
 
     /// The pressure model's name (`"linear"` or `"surface"`).
@@ -440,7 +467,7 @@ pub struct AiryWaves(pub Water);
 #[pymethods]
 impl AiryWaves {
     #[new]
-    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, depth = None, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
+    #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, depth = None, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[allow(clippy::too_many_arguments)]
     fn py_new(
         py: Python<'_>,
@@ -454,18 +481,25 @@ impl AiryWaves {
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
         pressure: &str,
+        sampling: &str,
     ) -> PyResult<Self> {
         let zero = 0.0f64.into_pyobject(py)?.into_any();
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Airy { components, depth, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?))
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?.with_sampling(sampling)?))
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
     #[getter]
     fn pressure(&self) -> &'static str {
         self.0.pressure_name()
+    }
+
+    /// How the step evaluates the waves: `"grid"` or `"direct"`.
+    #[getter]
+    fn sampling(&self) -> &'static str {
+        self.0.sampling_name()
     }
 }
 water_methods!(AiryWaves);
@@ -524,6 +558,7 @@ impl Sea {
         gravity: f64,
         depth: Option<f64>,
         pressure: &str,
+        sampling: &str,
     ) -> PyResult<Self> {
         let components = components.to_usize("components")?;
         state.depth = depth;
@@ -531,7 +566,8 @@ impl Sea {
         state.spreading = spreading;
         state.seed = seed.0;
         state.gravity = gravity;
-        Ok(Self(Water::waves(WaterKind::Sea { state, components }, density, current, gravity, pressure)?))
+        let water = Water::waves(WaterKind::Sea { state, components }, density, current, gravity, pressure)?;
+        Ok(Self(water.with_sampling(sampling)?))
     }
 }
 
@@ -542,9 +578,9 @@ impl Sea {
     /// long-crested), `components` and `seed`; `depth` (m below the mean level, None: deep
     /// water) sets the dispersion `ω² = g k tanh(k d)` and the finite-depth profiles.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
+    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[pyo3(
-        text_signature = "(hs, tp, gamma=3.3, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\")"
+        text_signature = "(hs, tp, gamma=3.3, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\", sampling=\"grid\")"
     )]
     #[allow(clippy::too_many_arguments)]
     fn jonswap(
@@ -560,17 +596,18 @@ impl Sea {
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
         pressure: &str,
+        sampling: &str,
     ) -> PyResult<Self> {
         let state = SeaState::jonswap(hs, tp, gamma);
-        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure)
+        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure, sampling)
     }
 
     /// A Pierson–Moskowitz sea (fully developed): `hs` (m), `tp` (s); the other arguments
     /// as in `jonswap`.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
+    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[pyo3(
-        text_signature = "(hs, tp, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\")"
+        text_signature = "(hs, tp, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\", sampling=\"grid\")"
     )]
     #[allow(clippy::too_many_arguments)]
     fn pierson_moskowitz(
@@ -585,15 +622,22 @@ impl Sea {
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
         pressure: &str,
+        sampling: &str,
     ) -> PyResult<Self> {
         let state = SeaState::pierson_moskowitz(hs, tp);
-        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure)
+        Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure, sampling)
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
     #[getter]
     fn pressure(&self) -> &'static str {
         self.0.pressure_name()
+    }
+
+    /// How the step evaluates the sea: `"grid"` or `"direct"`.
+    #[getter]
+    fn sampling(&self) -> &'static str {
+        self.0.sampling_name()
     }
 
     /// The water depth below the mean level, m (None: deep water).

@@ -116,3 +116,31 @@ def test_a_moving_height_field_carries_a_boat_at_rest_and_refills_in_a_running_w
     plain = hull.World(water=still)
     with pytest.raises(hull.ArgumentError, match="holds no velocities"):
         plain.update_height_field(heights, velocities=current)
+
+
+def test_seas_on_the_step_grid_match_the_direct_sums() -> None:
+    """The default ``sampling="grid"`` against ``"direct"``: every force on a heeled, moving
+    Wigley hull in a JONSWAP sea within 1 %, in one call and in the batch."""
+    boat = hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 40, 16)
+    heel = math.radians(30.0)
+    rotation = np.array([math.sin(heel / 2), 0.0, 0.0, math.cos(heel / 2)])
+    position = np.array([1.0, 0.0, -2.0])
+    params = hull.Params(damping=True)
+    motion = dict(linear_velocity=[5.0, -0.5, 0.3], angular_velocity=[0.1, 0.2, 0.0], params=params)
+    grid = hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32)
+    direct = hull.Sea.jonswap(2.0, 7.0, 3.3, spreading=8.0, components=32, sampling="direct")
+    assert (grid.sampling, direct.sampling) == ("grid", "direct")
+    for t in (0.0, 2.5):
+        g = hull.compute(boat, grid, position, rotation, time=t, **motion)
+        d = hull.compute(boat, direct, position, rotation, time=t, **motion)
+        assert np.linalg.norm(g.force - d.force) < 0.01 * np.linalg.norm(d.force)
+        assert np.linalg.norm(g.torque - d.torque) < 0.01 * np.linalg.norm(d.torque)
+    solver = hull.Solver(boat)
+    positions, rotations = np.tile(position, (4, 1)), np.tile(rotation, (4, 1))
+    fg, _ = solver.compute_batch(grid, positions, rotations, time=1.0, params=params)
+    fd, _ = solver.compute_batch(direct, positions, rotations, time=1.0, params=params)
+    assert np.all(np.linalg.norm(fg - fd, axis=1) < 0.01 * np.linalg.norm(fd, axis=1))
+    airy = hull.AiryWaves([0.2, 0.1, 0.1], [6.0, 9.0, 14.0], sampling="direct")
+    assert airy.sampling == "direct"
+    with pytest.raises(hull.ArgumentError, match="sampling"):
+        hull.AiryWaves([0.2], [6.0], sampling="fast")  # type: ignore[arg-type]

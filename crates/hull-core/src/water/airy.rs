@@ -345,7 +345,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
             cells_per_wavelength,
             max_wavenumber: self.max_wavenumber,
         };
-        sample_airy(&waves, self, region, time, data)
+        sample_airy(&waves, region, time, data)
     }
 
     /// Linear theory's pressure under the surface (with [`WavePressure::Linear`]): the

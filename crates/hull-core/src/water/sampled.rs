@@ -22,11 +22,15 @@
 //!   of linear theory at each level. The heads and velocities read back follow the same
 //!   formulas as the direct sums, with the interpolated `η`.
 //!
-//! At the default 24 cells per wavelength the bounds are 0.9 % of the shortest component's
-//! amplitude for `η` and 0.3 % for the depth profile; longer components fare better by
+//! - **On the nodes**, each component's phase walks along a row by rotation (`cos`, `sin` of
+//!   the step between nodes, precomputed), restarting from its direct value every 128 nodes:
+//!   four products per node and component in place of a sine and a cosine.
+//!
+//! At the default 32 cells per wavelength the bounds are 0.5 % of the shortest component's
+//! amplitude for `η` and 0.1 % for the depth profile; longer components fare better by
 //! `(k/k_max)²`, and the forces, integrals over the hull, better still (`tests/wave_grid.rs`
-//! holds them within 1 % of the direct sums' on the benches' hulls, with the error falling
-//! fourfold per halving of `h`).
+//! holds them within 1 % of the direct sums' on the benches' hulls, 0.56 % worst, with the
+//! error falling 4.5× per halving of `h`).
 //!
 //! The step samples only when it is cheaper than the direct sums (a cost model in
 //! [`SampleRegion`]'s terms: few components, or a body large against the shortest wave,
@@ -142,7 +146,8 @@ pub struct SampledWaves<'d, T: nalgebra::Scalar> {
     levels: usize,
     level_spacing: T,
     inverse_level_spacing: T,
-    /// Planes per level, and where in a level the pressure's and the velocity's begin.
+    /// Values per level in a record, and where in a level the pressure's (`P, P'`) and the
+    /// velocity's (`u_x, u_x', u_z, u_z', u_y, u_y'`) begin, if sampled.
     per_level: usize,
     pressure: Option<usize>,
     velocity: Option<usize>,
@@ -183,12 +188,6 @@ impl<T: Real> Layout<T> {
         Some(Self { origin, spacing, nx, nz })
     }
 
-    /// World `x` of the eight nodes from column `first` of a row.
-    #[inline(always)]
-    fn xs(&self, first: usize) -> [T; QUERY_LANES] {
-        core::array::from_fn(|l| self.origin[0] + T::of_i32((first + l) as i32) * self.spacing)
-    }
-
     fn z(&self, row: usize) -> T {
         self.origin[1] + T::of_i32(row as i32) * self.spacing
     }
@@ -211,9 +210,8 @@ pub(crate) struct AiryGrid<'c, T: nalgebra::Scalar> {
 
 /// Samples Airy waves on a grid over `region` at `time` into `data`: `None` when the
 /// direct sums are cheaper or the grid does not fit `data`.
-pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
+pub(crate) fn sample_airy<'d, T: Real>(
     waves: &AiryGrid<'_, T>,
-    surface: &W,
     region: &SampleRegion<T>,
     time: T,
     data: &'d mut [T],
@@ -233,18 +231,28 @@ pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
     // Node-major: each node's record is its elevation, then per level the planes' values,
     // so that a vertex reads each corner's two levels as one run of memory.
     let nodes = layout.nx * layout.nz;
-    if data.len() < nodes {
+    // Each component's phase walks along the rows by rotation (`Phases`), kept at the end of
+    // `data`; the elevations go to its first `nodes` entries for now, and to the records once
+    // their size is known.
+    let phase_room = n.saturating_mul(PHASE_FLOATS);
+    if data.len() < nodes.saturating_add(phase_room) {
         return Ok(None);
     }
-    // The elevation on the nodes first (the surface's own lanes, the same bits as at a point
-    // there): its highest value bounds the depth the levels must reach. It goes to the
-    // first `nodes` entries for now, and to the records once their size is known.
+    let (data, phase_data) = data.split_at_mut(data.len() - phase_room);
+    let mut phases = Phases::new(waves.components, &layout, phase_data);
+    // The elevation on the nodes first: its highest value bounds the depth the levels must
+    // reach.
     let (mut lowest, mut highest) = (T::max_value().unwrap_or(T::zero()), T::min_value().unwrap_or(T::zero()));
     for row in 0..layout.nz {
-        let z = [layout.z(row); QUERY_LANES];
         for first in (0..layout.nx).step_by(QUERY_LANES) {
-            let mut out = [T::zero(); QUERY_LANES];
-            surface.elevation_lanes(&layout.xs(first), &z, time, &mut out)?;
+            phases.anchor(waves.components, &layout, row, first, time);
+            let mut out = [waves.mean_level; QUERY_LANES];
+            for (c, k) in waves.components.iter().zip(0..) {
+                let (_, cos) = phases.next_chunk(k);
+                for l in 0..QUERY_LANES {
+                    out[l] += c.amplitude * cos[l];
+                }
+            }
             let count = QUERY_LANES.min(layout.nx - first);
             data[row * layout.nx + first..][..count].copy_from_slice(&out[..count]);
             for &e in &out[..count] {
@@ -277,7 +285,9 @@ pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
     let record = 1 + quantities;
     let table = n.saturating_mul(quantities);
     let records = nodes.saturating_mul(record);
-    if grid_cost >= direct || quantities > MAX_QUANTITIES || data.len() < records.saturating_add(table) {
+    // Below 2²³ floats of records the cells' indices are exact in float arithmetic.
+    let fits = records < 1 << 23 && data.len() >= records.saturating_add(table);
+    if grid_cost >= direct || quantities > MAX_QUANTITIES || !fits {
         return Ok(None);
     }
     // The elevations to their records, from the last node back (a record never lies below
@@ -288,21 +298,21 @@ pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
     let (records_data, rest) = data.split_at_mut(records);
     let table_data = &mut rest[..table];
     fill_table(waves, levels, level_spacing, pressure, region.velocity, table_data);
+    // Per level, the quantities with `cos θ` (the pressure's `P, P'`, the horizontal
+    // velocity's `u_x, u_x', u_z, u_z'`), then those with `sin θ` (`u_y, u_y'`).
     let cos_planes = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { 4 } else { 0 };
     // Per row and run of eight nodes: every component's sums into `sums` (by quantity, then
     // lane: vector code), then out to the eight records.
     let mut sums = [[T::zero(); QUERY_LANES]; MAX_QUANTITIES];
     for row in (0..layout.nz).filter(|_| quantities > 0) {
-        let z = layout.z(row);
         for first in (0..layout.nx).step_by(QUERY_LANES) {
-            let x = layout.xs(first);
+            phases.anchor(waves.components, &layout, row, first, time);
             let sums = &mut sums[..quantities];
             for s in sums.iter_mut() {
                 *s = [T::zero(); QUERY_LANES];
             }
-            for (c, coefficients) in waves.components.iter().zip(table_data.chunks_exact(quantities)) {
-                let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z, time));
-                let (sin, cos) = trig::sin_cos_lanes(&theta);
+            for (coefficients, k) in table_data.chunks_exact(quantities).zip(0..) {
+                let (sin, cos) = phases.next_chunk(k);
                 for (level_sums, level_coefficients) in
                     sums.chunks_exact_mut(per_level).zip(coefficients.chunks_exact(per_level))
                 {
@@ -344,6 +354,63 @@ pub(crate) fn sample_airy<'d, T: Real, W: WaterSurface<T> + ?Sized>(
     }))
 }
 
+/// Nodes between the direct phases of [`Phases::anchor`] (a multiple of the lanes).
+const PHASE_ANCHOR: usize = 16 * QUERY_LANES;
+
+/// Floats per component in [`Phases`].
+const PHASE_FLOATS: usize = 2 * QUERY_LANES + 4;
+
+/// Each component's phase along a row of nodes by rotation, in place of a sine and a cosine
+/// per node: per component `cos lα`, `sin lα` for the lanes `l` (`α = k d_x h`, the phase
+/// step between nodes), `cos 8α`, `sin 8α`, and `(cos θ, sin θ)` at the next run's first
+/// node. Every [`PHASE_ANCHOR`] nodes the walk restarts from the direct value; between, the
+/// rounding grows by about an ulp per run of eight nodes.
+struct Phases<'p, T> {
+    data: &'p mut [T],
+}
+
+impl<'p, T: Real> Phases<'p, T> {
+    fn new(components: &[WaveComponent<T>], layout: &Layout<T>, data: &'p mut [T]) -> Self {
+        for (c, p) in components.iter().zip(data.chunks_exact_mut(PHASE_FLOATS)) {
+            let alpha = c.wavenumber * c.direction.x * layout.spacing;
+            for l in 0..QUERY_LANES {
+                (p[QUERY_LANES + l], p[l]) = trig::sin_cos(alpha * T::of_i32(l as i32));
+            }
+            (p[2 * QUERY_LANES + 1], p[2 * QUERY_LANES]) = trig::sin_cos(alpha * T::of_i32(QUERY_LANES as i32));
+        }
+        Self { data }
+    }
+
+    /// Every component directly at node `first` of `row`, when the walk along the row is
+    /// there: at its start, and every [`PHASE_ANCHOR`] nodes after, so that the rounding of
+    /// the rotations does not grow with the row's length.
+    fn anchor(&mut self, components: &[WaveComponent<T>], layout: &Layout<T>, row: usize, first: usize, time: T) {
+        if !first.is_multiple_of(PHASE_ANCHOR) {
+            return;
+        }
+        let (x, z) = (layout.origin[0] + T::of_i32(first as i32) * layout.spacing, layout.z(row));
+        for (c, p) in components.iter().zip(self.data.chunks_exact_mut(PHASE_FLOATS)) {
+            let (sin, cos) = trig::sin_cos(c.phase_at(x, z, time));
+            (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]) = (cos, sin);
+        }
+    }
+
+    /// Component `k`'s `(sin θ, cos θ)` at the next eight nodes of the row, by lane.
+    #[inline(always)]
+    fn next_chunk(&mut self, k: usize) -> ([T; QUERY_LANES], [T; QUERY_LANES]) {
+        let p = &mut self.data[k * PHASE_FLOATS..(k + 1) * PHASE_FLOATS];
+        let (c0, s0) = (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]);
+        let (mut sin, mut cos) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
+        for l in 0..QUERY_LANES {
+            cos[l] = c0 * p[l] - s0 * p[QUERY_LANES + l];
+            sin[l] = s0 * p[l] + c0 * p[QUERY_LANES + l];
+        }
+        let (c8, s8) = (p[2 * QUERY_LANES], p[2 * QUERY_LANES + 1]);
+        (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]) = (c0 * c8 - s0 * s8, s0 * c8 + c0 * s8);
+        (sin, cos)
+    }
+}
+
 /// `sums[q] += coefficients[q] · wave`, lane by lane.
 #[inline(always)]
 fn accumulate<T: Real>(sums: &mut [[T; QUERY_LANES]], coefficients: &[T], wave: &[T; QUERY_LANES]) {
@@ -354,9 +421,9 @@ fn accumulate<T: Real>(sums: &mut [[T; QUERY_LANES]], coefficients: &[T], wave: 
     }
 }
 
-/// Each component's coefficients per level `ζ_m = −m Δ`, in the planes' order: `a Z`,
-/// `a Z'` for the pressure, `a ω Z_h d_x`, its derivative, `a ω Z_h d_z`, its derivative,
-/// `a ω Z_v` and its derivative for the velocity, with the profiles of
+/// Each component's coefficients at the levels `ζ_m = −m Δ`, in the records' order, per
+/// level: `a Z`, `a Z'` for the pressure; `a ω Z_h d_x`, its derivative, `a ω Z_h d_z`, its
+/// derivative, `a ω Z_v` and its derivative for the velocity, with the profiles of
 /// [`AiryWaves`](super::AiryWaves) (deep water `Z = Z_h = Z_v = e^{kζ}`; over depth `D`,
 /// `cosh(k(ζ+D))/cosh(kD)`, `cosh(k(ζ+D))/sinh(kD)` and `sinh(k(ζ+D))/sinh(kD)`).
 fn fill_table<T: Real>(
@@ -376,10 +443,10 @@ fn fill_table<T: Real>(
     for c in waves.components {
         let (a, k, aw) = (c.amplitude, c.wavenumber, c.amplitude * c.angular_frequency);
         let finite = waves.depth.filter(|&d| (k * d).to_f64() <= DEEP_KD);
-        for m in 0..levels {
+        // (pressure profile, its slope, horizontal, its slope, vertical, its slope) at level m.
+        let profiles = |m: usize| {
             let zeta = -T::of_i32(m as i32) * level_spacing;
-            // (pressure profile, its slope, horizontal, its slope, vertical, its slope).
-            let (zp, dzp, zh, dzh, zv, dzv) = match finite {
+            match finite {
                 None => {
                     let e = trig::exp_nonpositive(k * zeta);
                     (e, k * e, e, k * e, e, k * e)
@@ -390,7 +457,10 @@ fn fill_table<T: Real>(
                     let (ckd, skd) = ((k * d).cosh(), (k * d).sinh());
                     (ch / ckd, k * sh / ckd, ch / skd, k * sh / skd, sh / skd, k * ch / skd)
                 }
-            };
+            }
+        };
+        for m in 0..levels {
+            let (zp, dzp, zh, dzh, zv, dzv) = profiles(m);
             if pressure {
                 put(a * zp);
                 put(a * dzp);
@@ -413,6 +483,14 @@ fn fill_table<T: Real>(
 struct Cell<T> {
     records: [usize; 4],
     weights: [T; 4],
+}
+
+/// `values` and zeros, sixteen in all.
+#[inline(always)]
+fn pad<T: Real, const R: usize>(values: [T; R]) -> [T; 16] {
+    let mut out = [T::zero(); 16];
+    out[..R].copy_from_slice(&values);
+    out
 }
 
 /// Cubic Hermite on `[0, 1]` from the values `p0, p1` and slopes in `ζ` `s0, s1` at its
@@ -490,19 +568,9 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (m as usize, (s - T::of_i32(m)).min(T::one()))
     }
 
-    /// Where level `m`'s values begin in a record.
-    #[inline(always)]
-    fn level_offset(&self, m: usize) -> usize {
-        1 + m * self.per_level
-    }
-
     /// [`SampledWaves::cell`] of eight points, the arithmetic in lanes (vector code).
     #[inline(always)]
-    fn cells_lanes(
-        &self,
-        x: &[T; QUERY_LANES],
-        z: &[T; QUERY_LANES],
-    ) -> ([[usize; 4]; QUERY_LANES], [[T; QUERY_LANES]; 4]) {
+    fn cells_lanes(&self, x: &[T; QUERY_LANES], z: &[T; QUERY_LANES]) -> ([usize; QUERY_LANES], [[T; QUERY_LANES]; 4]) {
         let zero = T::zero();
         let (last_u, last_v) = (T::of_i32(self.nx as i32 - 1), T::of_i32(self.nz as i32 - 1));
         let (last_i, last_j) = (self.nx as i32 - 2, self.nz as i32 - 2);
@@ -524,12 +592,21 @@ impl<'d, T: Real> SampledWaves<'d, T> {
             weights[2][l] = gu * fv[l];
             weights[3][l] = fu[l] * fv[l];
         }
+        // The first node's record by float arithmetic (exact: the records are fewer than
+        // 2²³ floats, `sample_airy` checks), which vectorises where integer products do not.
+        let (nx, record) = (T::of_i32(self.nx as i32), T::of_i32(self.record as i32));
+        let mut first = [0usize; QUERY_LANES];
+        for l in 0..QUERY_LANES {
+            first[l] = ((T::of_i32(j[l]) * nx + T::of_i32(i[l])) * record).floor_to_i32_in_range() as usize;
+        }
+        (first, weights)
+    }
+
+    /// The records of a cell's four nodes from its first's.
+    #[inline(always)]
+    fn corners(&self, first: usize) -> [usize; 4] {
         let next_row = self.nx * self.record;
-        let records = core::array::from_fn(|l| {
-            let first = (j[l] as usize * self.nx + i[l] as usize) * self.record;
-            [first, first + self.record, first + next_row, first + next_row + self.record]
-        });
-        (records, weights)
+        [first, first + self.record, first + next_row, first + next_row + self.record]
     }
 
     /// [`SampledWaves::level`] of eight depths, in lanes.
@@ -545,28 +622,68 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (m.map(|m| m as usize), t)
     }
 
-    /// `N` values from `offset` of two levels (`offset` and one level down) at eight points,
-    /// interpolated in their cells: `(upper[q][l], lower[q][l])`.
+    /// `N` values from `offset` into levels `m[l]` and `m[l] + 1` at eight points, interpolated
+    /// in their cells: `(upper[q][l], lower[q][l])`. With most of a level wanted, each node's
+    /// two levels are read as one run (vector code over the run); a few values element by
+    /// element.
     #[inline(always)]
     fn read_levels_lanes<const N: usize>(
         &self,
-        offsets: &[usize; QUERY_LANES],
-        records: &[[usize; 4]; QUERY_LANES],
+        m: &[usize; QUERY_LANES],
+        offset: usize,
+        first: &[usize; QUERY_LANES],
         weights: &[[T; QUERY_LANES]; 4],
     ) -> ([[T; QUERY_LANES]; N], [[T; QUERY_LANES]; N]) {
         let (mut upper, mut lower) = ([[T::zero(); QUERY_LANES]; N], [[T::zero(); QUERY_LANES]; N]);
-        for l in 0..QUERY_LANES {
-            for c in 0..4 {
-                let at = records[l][c] + offsets[l];
-                let w = weights[c][l];
-                let run = &self.data[at..at + self.per_level + N];
-                for q in 0..N {
-                    upper[q][l] += w * run[q];
-                    lower[q][l] += w * run[self.per_level + q];
+        if 2 * N < self.per_level {
+            for l in 0..QUERY_LANES {
+                let records = self.corners(first[l]);
+                for c in 0..4 {
+                    let at = records[c] + self.level_offset(m[l]) + offset;
+                    let w = weights[c][l];
+                    let run = &self.data[at..at + self.per_level + N];
+                    for q in 0..N {
+                        upper[q][l] += w * run[q];
+                        lower[q][l] += w * run[self.per_level + q];
+                    }
                 }
+            }
+            return (upper, lower);
+        }
+        for l in 0..QUERY_LANES {
+            let start = self.level_offset(m[l]);
+            let w = [weights[0][l], weights[1][l], weights[2][l], weights[3][l]];
+            let records = self.corners(first[l]);
+            let run = match self.per_level {
+                8 => self.run::<16>(&records, start, &w),
+                6 => pad(self.run::<12>(&records, start, &w)),
+                _ => pad(self.run::<4>(&records, start, &w)),
+            };
+            for q in 0..N {
+                upper[q][l] = run[offset + q];
+                lower[q][l] = run[self.per_level + offset + q];
             }
         }
         (upper, lower)
+    }
+
+    /// Where level `m`'s values begin in a record.
+    #[inline(always)]
+    fn level_offset(&self, m: usize) -> usize {
+        1 + m * self.per_level
+    }
+
+    /// `R` values from `start` of the four records, weighted.
+    #[inline(always)]
+    fn run<const R: usize>(&self, records: &[usize; 4], start: usize, weights: &[T; 4]) -> [T; R] {
+        let mut out = [T::zero(); R];
+        for (&record, &w) in records.iter().zip(weights) {
+            let values: &[T; R] = self.data[record + start..record + start + R].try_into().expect("R values");
+            for q in 0..R {
+                out[q] += w * values[q];
+            }
+        }
+        out
     }
 
     /// [`hermite`] in lanes.
@@ -630,9 +747,9 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
         out: &mut [T; QUERY_LANES],
     ) -> Result<(), WaterError> {
         self.check_time(time)?;
-        let (records, weights) = self.cells_lanes(x, z);
+        let (first, weights) = self.cells_lanes(x, z);
         for l in 0..QUERY_LANES {
-            let [a, b, c, d] = records[l].map(|at| self.data[at]);
+            let [a, b, c, d] = self.corners(first[l]).map(|at| self.data[at]);
             let e = weights[0][l] * a + weights[1][l] * b + weights[2][l] * c + weights[3][l] * d;
             // A non-finite coordinate reads the edge; answer NaN, as the direct sums would.
             out[l] = if x[l].is_finite() & z[l].is_finite() { e } else { T::lit(f64::NAN) };
@@ -662,10 +779,9 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
             true => stretched_depth(heads[l], eta[l], self.depth),
             false => T::zero(),
         });
-        let (records, weights) = self.cells_lanes(x, z);
+        let (first, weights) = self.cells_lanes(x, z);
         let (m, t) = self.levels_lanes(&zeta);
-        let offsets = m.map(|m| self.level_offset(m) + offset);
-        let (upper, lower) = self.read_levels_lanes::<PRESSURE_PLANES>(&offsets, &records, &weights);
+        let (upper, lower) = self.read_levels_lanes::<PRESSURE_PLANES>(&m, offset, &first, &weights);
         let dynamic = self.hermite_lanes(&t, (&upper[0], &upper[1]), (&lower[0], &lower[1]));
         for l in 0..QUERY_LANES {
             if wet[l] {
@@ -705,10 +821,9 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
         };
         let zeta: [T; QUERY_LANES] =
             core::array::from_fn(|l| stretched_depth(heights[l], (y[l] - self.mean_level) - heights[l], self.depth));
-        let (records, weights) = self.cells_lanes(x, z);
+        let (first, weights) = self.cells_lanes(x, z);
         let (m, t) = self.levels_lanes(&zeta);
-        let offsets = m.map(|m| self.level_offset(m) + offset);
-        let (upper, lower) = self.read_levels_lanes::<VELOCITY_PLANES>(&offsets, &records, &weights);
+        let (upper, lower) = self.read_levels_lanes::<VELOCITY_PLANES>(&m, offset, &first, &weights);
         let u = |q: usize| self.hermite_lanes(&t, (&upper[q], &upper[q + 1]), (&lower[q], &lower[q + 1]));
         let (ux, uz, uy) = (u(0), u(2), u(4));
         for l in 0..QUERY_LANES {

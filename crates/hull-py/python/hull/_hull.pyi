@@ -147,6 +147,7 @@ class AiryWaves:
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
         pressure: Literal["linear", "surface"] = "linear",
+        sampling: Literal["grid", "direct"] = "grid",
     ) -> "AiryWaves": ...
     def height(self, x: _ArrayLike, z: _ArrayLike, t: float = 0.0) -> Any:
         """The surface elevation eta(x, z, t), m, vectorised over arrays."""
@@ -165,6 +166,10 @@ class AiryWaves:
     def pressure(self) -> str:
         """The pressure model: "linear" (linear theory's incident-wave pressure, decaying with depth)
         or "surface" (hydrostatic under the local surface, Kerner's)."""
+    @property
+    def sampling(self) -> str:
+        """How the step evaluates the waves: "grid" (sampled once per step on a grid around the body,
+        forces within 1 % of the direct sums; the default) or "direct" (every component at every vertex)."""
 
 @final
 class GerstnerWaves:
@@ -221,6 +226,7 @@ class Sea:
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
         pressure: Literal["linear", "surface"] = "linear",
+        sampling: Literal["grid", "direct"] = "grid",
     ) -> "Sea":
         """A JONSWAP sea: significant height ``hs`` (m), peak period ``tp`` (s), peak enhancement ``gamma``;
         ``depth`` (m, None: deep water) gives the dispersion omega^2 = g k tanh(k d)."""
@@ -238,6 +244,7 @@ class Sea:
         current: Optional[_ArrayLike] = None,
         gravity: float = 9.81,
         pressure: Literal["linear", "surface"] = "linear",
+        sampling: Literal["grid", "direct"] = "grid",
     ) -> "Sea":
         """A fully developed Pierson-Moskowitz sea."""
     @property
@@ -260,6 +267,10 @@ class Sea:
     def pressure(self) -> str:
         """The pressure model: "linear" (linear theory's incident-wave pressure, decaying with depth)
         or "surface" (hydrostatic under the local surface, Kerner's)."""
+    @property
+    def sampling(self) -> str:
+        """How the step evaluates the waves: "grid" (sampled once per step on a grid around the body,
+        forces within 1 % of the direct sums; the default) or "direct" (every component at every vertex)."""
     @property
     def depth(self) -> Optional[float]:
         """The water depth below the mean level, m (None: deep water)."""
