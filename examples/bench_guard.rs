@@ -165,7 +165,7 @@ fn main() {
     let sea_surface = sea.clone().with_pressure(WavePressure::SurfaceFollowing);
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
-            "all_no_pieces" => {
+            "all_no_pieces" | "wigley_all" => {
                 guarded_all_no_pieces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params)
             }
             "all" => guarded_forces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params),
@@ -173,9 +173,6 @@ fn main() {
                 let out = guarded_hydrostatics(&mut scratch, &view, black_box(&pose), &water, &fluid);
                 black_box(guarded_read(&scratch, &view));
                 out
-            }
-            "wigley_all" => {
-                guarded_all_no_pieces(&mut scratch, &view, black_box(&pose), &motion, &water, &fluid, &params)
             }
             "sea" | "wigley_sea" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params),
             "sea_surface" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea_surface, &fluid, &params),

@@ -230,18 +230,22 @@ pub struct Water {
 
 impl Water {
     pub fn new(kind: WaterKind, density: f64, current: Option<&Bound<'_, PyAny>>, gravity: f64) -> PyResult<Self> {
-        Self::with_pressure(kind, density, current, gravity, WavePressure::Linear)
+        Self::with_models(kind, density, current, gravity, WavePressure::Linear, WaveSampling::default())
     }
 
     /// Waves with the pressure model named `pressure`: `"linear"` (linear theory's
     /// incident-wave pressure, decaying with depth) or `"surface"` (hydrostatic under the
     /// local surface, Kerner's).
+    /// `sampling` names how the step evaluates Airy waves and seas: `"grid"` (sampled once per
+    /// step on a grid around the body, the default) or `"direct"` (every component summed at
+    /// every vertex).
     pub fn waves(
         kind: WaterKind,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
         pressure: &str,
+        sampling: &str,
     ) -> PyResult<Self> {
         let pressure = match pressure {
             "linear" => WavePressure::Linear,
@@ -253,15 +257,26 @@ impl Water {
                 )));
             }
         };
-        Self::with_pressure(kind, density, current, gravity, pressure)
+        let sampling = match sampling {
+            "grid" => WaveSampling::default(),
+            "direct" => WaveSampling::Direct,
+            other => {
+                return Err(argument(format!(
+                    "sampling: expected \"grid\" (sampled once per step around the body, the default) or \
+                     \"direct\" (every component at every vertex), got {other:?}"
+                )));
+            }
+        };
+        Self::with_models(kind, density, current, gravity, pressure, sampling)
     }
 
-    fn with_pressure(
+    fn with_models(
         kind: WaterKind,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
         gravity: f64,
         pressure: WavePressure,
+        sampling: WaveSampling,
     ) -> PyResult<Self> {
         let density = scalar(density, "density")?;
         if density <= 0.0 {
@@ -275,29 +290,13 @@ impl Water {
             Some(c) => vec3(c, "current")?,
             None => Vector3::zeros(),
         };
-        Self::from_spec(WaterSpec { kind, density, current, gravity, pressure, sampling: WaveSampling::default() })
+        Self::from_spec(WaterSpec { kind, density, current, gravity, pressure, sampling })
     }
 
     /// The water of a description (its values checked by building it).
     pub fn from_spec(spec: WaterSpec) -> PyResult<Self> {
         let surface = spec.build::<f64>().map_err(water_err)?;
         Ok(Self { spec, surface })
-    }
-
-    /// The same waves evaluated as `sampling` names: `"grid"` (sampled once per step on a grid
-    /// around the body, the default) or `"direct"` (every component summed at every vertex).
-    pub fn with_sampling(mut self, sampling: &str) -> PyResult<Self> {
-        self.spec.sampling = match sampling {
-            "grid" => WaveSampling::default(),
-            "direct" => WaveSampling::Direct,
-            other => {
-                return Err(argument(format!(
-                    "sampling: expected \"grid\" (sampled once per step around the body, the default) or \
-                     \"direct\" (every component at every vertex), got {other:?}"
-                )));
-            }
-        };
-        Self::from_spec(self.spec)
     }
 
     /// The sampling's name (`"grid"` or `"direct"`).
@@ -487,7 +486,7 @@ impl AiryWaves {
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Airy { components, depth, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?.with_sampling(sampling)?))
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure, sampling)?))
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
@@ -530,7 +529,8 @@ impl GerstnerWaves {
         let components =
             wave_components(amplitudes, wavelengths, directions.unwrap_or(&zero), phases.unwrap_or(&zero))?;
         let kind = WaterKind::Gerstner { components, steepness, mean_level: scalar(mean_level, "mean_level")? };
-        Ok(Self(Water::waves(kind, density, current, gravity, pressure)?))
+        // Gerstner waves are queried directly: no grid to choose.
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure, "grid")?))
     }
 
     /// The pressure model: `"linear"` or `"surface"`.
@@ -566,8 +566,8 @@ impl Sea {
         state.spreading = spreading;
         state.seed = seed.0;
         state.gravity = gravity;
-        let water = Water::waves(WaterKind::Sea { state, components }, density, current, gravity, pressure)?;
-        Ok(Self(water.with_sampling(sampling)?))
+        let kind = WaterKind::Sea { state, components };
+        Ok(Self(Water::waves(kind, density, current, gravity, pressure, sampling)?))
     }
 }
 

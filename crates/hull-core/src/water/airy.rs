@@ -159,7 +159,14 @@ pub struct AiryWaves<T, S> {
 
 /// Above this `k D` the finite-depth profile equals the deep-water one to f64 rounding
 /// (`tanh(18) = 1 − 5e-16`), and `cosh` would only risk overflow.
-pub(crate) const DEEP_KD: f64 = 18.0;
+const DEEP_KD: f64 = 18.0;
+
+/// The depth a component of wavenumber `k` feels: `Some(D)` when its finite-depth profiles
+/// differ from the deep-water ones (`k D ≤ 18`), `None` in deep water or beyond.
+#[inline(always)]
+pub(crate) fn felt_depth<T: Real>(k: T, depth: Option<T>) -> Option<T> {
+    depth.filter(|&d| (k * d).to_f64() <= DEEP_KD)
+}
 
 impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
     /// Waves made of `components` over `mean_level` (m), in water of `depth` (m below the
@@ -420,7 +427,7 @@ impl<T: Real> DecayProfile<T> {
     #[inline(always)]
     pub(crate) fn new(c: &WaveComponent<T>, depth: Option<T>) -> Self {
         let k = c.wavenumber;
-        let finite = depth.filter(|&d| (k * d).to_f64() <= DEEP_KD).map(|d| (d, (k * d).cosh()));
+        let finite = felt_depth(k, depth).map(|d| (d, (k * d).cosh()));
         Self { k, finite }
     }
 

@@ -40,7 +40,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::airy::{DEEP_KD, WaveComponent, stretched_depth};
+use super::airy::{WaveComponent, felt_depth, stretched_depth};
 use super::{QUERY_LANES, WaterSurface, WavePressure, widen_for_rounding};
 use crate::error::WaterError;
 use crate::{Real, trig};
@@ -107,11 +107,12 @@ pub struct SampleRegion<T: nalgebra::Scalar> {
     pub velocity: bool,
 }
 
-/// Cost units, about eight floating-point operations each, of the cost model that decides
-/// between the grid and the direct sums (measured on the benches' hulls, see BENCHMARKS.md).
+/// Cost units, about eight floating-point operations each (estimates from the operation
+/// counts, not fitted), of the cost model that decides between the grid and the direct sums.
 /// The direct sums, per point and component, for the elevation, the pressure and the velocity.
 const DIRECT_COST: usize = 12;
-/// A node and component: the phase's sine and cosine, and the elevation.
+/// A node and component: the phase's two walks along the row, and the elevation (plus one
+/// unit per depth level).
 const NODE_COST: usize = 5;
 /// The interpolation, per point.
 const READ_COST: usize = 36;
@@ -167,8 +168,8 @@ struct Layout<T> {
 }
 
 impl<T: Real> Layout<T> {
-    /// Nodes on the world lattice `(i h, j h)` covering the region's `(x, z)`, rows padded to
-    /// the lanes; `None` when that is not a finite grid of at most `max_nodes`.
+    /// Nodes on the world lattice `(i h, j h)` covering the region's `(x, z)`; `None` when
+    /// that is not a finite grid of at most `max_nodes`.
     fn cover(region: &SampleRegion<T>, spacing: T, max_nodes: usize) -> Option<Self> {
         let h = spacing.to_f64();
         let first = |lo: T| floor(lo.to_f64() / h);
@@ -442,7 +443,8 @@ fn fill_table<T: Real>(
     };
     for c in waves.components {
         let (a, k, aw) = (c.amplitude, c.wavenumber, c.amplitude * c.angular_frequency);
-        let finite = waves.depth.filter(|&d| (k * d).to_f64() <= DEEP_KD);
+        // `(D, cosh kD, sinh kD)` where the depth is felt.
+        let finite = felt_depth(k, waves.depth).map(|d| (d, (k * d).cosh(), (k * d).sinh()));
         // (pressure profile, its slope, horizontal, its slope, vertical, its slope) at level m.
         let profiles = |m: usize| {
             let zeta = -T::of_i32(m as i32) * level_spacing;
@@ -451,10 +453,9 @@ fn fill_table<T: Real>(
                     let e = trig::exp_nonpositive(k * zeta);
                     (e, k * e, e, k * e, e, k * e)
                 }
-                Some(d) => {
+                Some((d, ckd, skd)) => {
                     let arg = k * (zeta + d);
                     let (ch, sh) = (arg.cosh(), arg.sinh());
-                    let (ckd, skd) = ((k * d).cosh(), (k * d).sinh());
                     (ch / ckd, k * sh / ckd, ch / skd, k * sh / skd, sh / skd, k * ch / skd)
                 }
             }
@@ -493,6 +494,14 @@ fn pad<T: Real, const R: usize>(values: [T; R]) -> [T; 16] {
     out
 }
 
+/// The bilinear weights of a cell's four nodes (`(i, j)`, `(i+1, j)`, `(i, j+1)`,
+/// `(i+1, j+1)`) at the position `(u, v)` in it.
+#[inline(always)]
+fn bilinear<T: Real>(u: T, v: T) -> [T; 4] {
+    let (gu, gv) = (T::one() - u, T::one() - v);
+    [gu * gv, u * gv, gu * v, u * v]
+}
+
 /// Cubic Hermite on `[0, 1]` from the values `p0, p1` and slopes in `ζ` `s0, s1` at its
 /// ends, one level `Δ` apart downwards (`dζ/dt = −Δ`).
 #[inline(always)]
@@ -528,76 +537,58 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     /// The cell of `(x, z)`, clamped to the grid.
     #[inline(always)]
     fn cell(&self, x: T, z: T) -> Cell<T> {
+        let (i, j, fu, fv) = self.position(x, z);
+        Cell { records: self.corners(self.first_record(i, j)), weights: bilinear(fu, fv) }
+    }
+
+    /// The cell `(i, j)` of `(x, z)` and the position `(u, v) ∈ [0, 1]²` in it, clamped to
+    /// the grid. NaN goes to the edge too (`max` and `min` return the other operand); the
+    /// callers keep a NaN point's answer NaN.
+    #[inline(always)]
+    fn position(&self, x: T, z: T) -> (i32, i32, T, T) {
         let zero = T::zero();
         let last = |n: usize| T::of_i32(n as i32 - 1);
-        // NaN goes to the edge too (`max` and `min` return the other operand); the callers
-        // keep a NaN point's answer NaN.
         let u = ((x - self.origin[0]) * self.inverse_spacing).max(zero).min(last(self.nx));
         let v = ((z - self.origin[1]) * self.inverse_spacing).max(zero).min(last(self.nz));
         let i = u.floor_to_i32_in_range().min(self.nx as i32 - 2);
         let j = v.floor_to_i32_in_range().min(self.nz as i32 - 2);
-        let fu = u - T::of_i32(i);
-        let fv = v - T::of_i32(j);
-        let (gu, gv) = (T::one() - fu, T::one() - fv);
-        let first = (j as usize * self.nx + i as usize) * self.record;
-        let next_row = self.nx * self.record;
-        Cell {
-            records: [first, first + self.record, first + next_row, first + next_row + self.record],
-            weights: [gu * gv, fu * gv, gu * fv, fu * fv],
-        }
+        (i, j, u - T::of_i32(i), v - T::of_i32(j))
     }
 
-    /// `N` consecutive values of the records from `offset`, interpolated in `cell`.
+    /// Where the record of node `(i, j)` begins, by float arithmetic (exact: the records are
+    /// fewer than 2²³ floats, `sample_airy` checks), which vectorises where integer products
+    /// do not.
     #[inline(always)]
-    fn read<const N: usize>(&self, offset: usize, cell: &Cell<T>) -> [T; N] {
-        let mut out = [T::zero(); N];
-        for (&at, &w) in cell.records.iter().zip(&cell.weights) {
-            let values: &[T; N] = self.data[at + offset..at + offset + N].try_into().expect("N values");
-            for q in 0..N {
-                out[q] += w * values[q];
-            }
-        }
-        out
+    fn first_record(&self, i: i32, j: i32) -> usize {
+        let (nx, record) = (T::of_i32(self.nx as i32), T::of_i32(self.record as i32));
+        ((T::of_i32(j) * nx + T::of_i32(i)) * record).floor_to_i32_in_range() as usize
     }
 
     /// The level above `zeta` (≤ 0), and the position `t ∈ [0, 1]` down to the next.
     #[inline(always)]
-    fn level(&self, zeta: T) -> (usize, T) {
+    fn level(&self, zeta: T) -> (i32, T) {
         let s = (-zeta * self.inverse_level_spacing).max(T::zero()).min(T::of_i32(self.levels as i32 - 1));
         let m = s.floor_to_i32_in_range().min(self.levels as i32 - 2).max(0);
-        (m as usize, (s - T::of_i32(m)).min(T::one()))
+        (m, (s - T::of_i32(m)).min(T::one()))
     }
 
     /// [`SampledWaves::cell`] of eight points, the arithmetic in lanes (vector code).
     #[inline(always)]
     fn cells_lanes(&self, x: &[T; QUERY_LANES], z: &[T; QUERY_LANES]) -> ([usize; QUERY_LANES], [[T; QUERY_LANES]; 4]) {
+        // Loop by loop over the lanes, so that each vectorises.
         let zero = T::zero();
-        let (last_u, last_v) = (T::of_i32(self.nx as i32 - 1), T::of_i32(self.nz as i32 - 1));
-        let (last_i, last_j) = (self.nx as i32 - 2, self.nz as i32 - 2);
         let (mut fu, mut fv) = ([zero; QUERY_LANES], [zero; QUERY_LANES]);
         let (mut i, mut j) = ([0i32; QUERY_LANES], [0i32; QUERY_LANES]);
         for l in 0..QUERY_LANES {
-            let u = ((x[l] - self.origin[0]) * self.inverse_spacing).max(zero).min(last_u);
-            let v = ((z[l] - self.origin[1]) * self.inverse_spacing).max(zero).min(last_v);
-            i[l] = u.floor_to_i32_in_range().min(last_i);
-            j[l] = v.floor_to_i32_in_range().min(last_j);
-            fu[l] = u - T::of_i32(i[l]);
-            fv[l] = v - T::of_i32(j[l]);
+            (i[l], j[l], fu[l], fv[l]) = self.position(x[l], z[l]);
         }
         let mut weights = [[zero; QUERY_LANES]; 4];
         for l in 0..QUERY_LANES {
-            let (gu, gv) = (T::one() - fu[l], T::one() - fv[l]);
-            weights[0][l] = gu * gv;
-            weights[1][l] = fu[l] * gv;
-            weights[2][l] = gu * fv[l];
-            weights[3][l] = fu[l] * fv[l];
+            [weights[0][l], weights[1][l], weights[2][l], weights[3][l]] = bilinear(fu[l], fv[l]);
         }
-        // The first node's record by float arithmetic (exact: the records are fewer than
-        // 2²³ floats, `sample_airy` checks), which vectorises where integer products do not.
-        let (nx, record) = (T::of_i32(self.nx as i32), T::of_i32(self.record as i32));
         let mut first = [0usize; QUERY_LANES];
         for l in 0..QUERY_LANES {
-            first[l] = ((T::of_i32(j[l]) * nx + T::of_i32(i[l])) * record).floor_to_i32_in_range() as usize;
+            first[l] = self.first_record(i[l], j[l]);
         }
         (first, weights)
     }
@@ -612,12 +603,9 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     /// [`SampledWaves::level`] of eight depths, in lanes.
     #[inline(always)]
     fn levels_lanes(&self, zeta: &[T; QUERY_LANES]) -> ([usize; QUERY_LANES], [T; QUERY_LANES]) {
-        let (last, last_m) = (T::of_i32(self.levels as i32 - 1), self.levels as i32 - 2);
         let (mut m, mut t) = ([0i32; QUERY_LANES], [T::zero(); QUERY_LANES]);
         for l in 0..QUERY_LANES {
-            let s = (-zeta[l] * self.inverse_level_spacing).max(T::zero()).min(last);
-            m[l] = s.floor_to_i32_in_range().min(last_m).max(0);
-            t[l] = (s - T::of_i32(m[l])).min(T::one());
+            (m[l], t[l]) = self.level(zeta[l]);
         }
         (m.map(|m| m as usize), t)
     }
@@ -636,15 +624,16 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     ) -> ([[T; QUERY_LANES]; N], [[T; QUERY_LANES]; N]) {
         let (mut upper, mut lower) = ([[T::zero(); QUERY_LANES]; N], [[T::zero(); QUERY_LANES]; N]);
         if 2 * N < self.per_level {
+            // A few of each level's values (the pressure's two among the velocity's six):
+            // both levels from one pass over the corners.
             for l in 0..QUERY_LANES {
-                let records = self.corners(first[l]);
-                for c in 0..4 {
-                    let at = records[c] + self.level_offset(m[l]) + offset;
+                let start = self.level_offset(m[l]) + offset;
+                for (c, record) in self.corners(first[l]).into_iter().enumerate() {
                     let w = weights[c][l];
-                    let run = &self.data[at..at + self.per_level + N];
+                    let values = &self.data[record + start..record + start + self.per_level + N];
                     for q in 0..N {
-                        upper[q][l] += w * run[q];
-                        lower[q][l] += w * run[self.per_level + q];
+                        upper[q][l] += w * values[q];
+                        lower[q][l] += w * values[self.per_level + q];
                     }
                 }
             }
@@ -711,7 +700,8 @@ impl<'d, T: Real> SampledWaves<'d, T> {
 
     #[inline(always)]
     fn elevation_in(&self, x: T, z: T) -> T {
-        self.read::<1>(0, &self.cell(x, z))[0]
+        let cell = self.cell(x, z);
+        self.run::<1>(&cell.records, 0, &cell.weights)[0]
     }
 
     /// The velocity at a point `height` above the surface, from the samples.
@@ -721,9 +711,9 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         let cell = self.cell(x, z);
         let eta = (y - self.mean_level) - height;
         let (m, t) = self.level(stretched_depth(height, eta, self.depth));
-        let at = self.level_offset(m) + offset;
-        let upper = self.read::<VELOCITY_PLANES>(at, &cell);
-        let lower = self.read::<VELOCITY_PLANES>(at + self.per_level, &cell);
+        let at = self.level_offset(m as usize) + offset;
+        let upper = self.run::<VELOCITY_PLANES>(&cell.records, at, &cell.weights);
+        let lower = self.run::<VELOCITY_PLANES>(&cell.records, at + self.per_level, &cell.weights);
         let d = self.level_spacing;
         let u = |q: usize| hermite(t, d, upper[q], upper[q + 1], lower[q], lower[q + 1]);
         Vector3::new(u(0), u(4), u(2)) + self.current
