@@ -5,12 +5,14 @@
 //! `cargo run --release --example pieces_ab` prints, per workload, the median over rounds of
 //! each variant's time (ns per hull triangle; for the fleets of 100 boats, per triangle of
 //! all of them, through `FloatingBodySet::update_world`) and the medians of the per-round
-//! ratios to the step without pieces.
+//! ratios to the step without pieces. The last workload is issue 17's: every force in the
+//! benches' 32-component sea against flat water. An argument runs only the workloads whose
+//! name contains it (`-- sea`).
 
 use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{BodyPose, HydrodynamicParams, OwnedHull, Scratch, StepInput};
 use hull_validation::workload::{
-    FleetHull, bench_grid, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet, wigley_grid,
+    FleetHull, bench_grid, bench_sea, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet, wigley_grid,
     wigley_heeled, wigley_hull,
 };
 use std::hint::black_box;
@@ -26,6 +28,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// Times the variants in turn (`calls` each per round); prints ns per `elements` and the
 /// ratios to the first.
 fn rounds(name: &str, elements: usize, calls: usize, variants: &mut [(&str, &mut dyn FnMut())]) {
+    if std::env::args().nth(1).is_some_and(|only| !name.contains(&only)) {
+        return;
+    }
     let mut times = vec![Vec::new(); variants.len()];
     let mut ratios = vec![Vec::new(); variants.len()];
     for _ in 0..ROUNDS {
@@ -77,6 +82,36 @@ fn steps<W: WaterSurface<f32>>(name: &str, hull: &OwnedHull<f32>, pose: BodyPose
     );
 }
 
+/// Every force on the heeled Wigley hull in flat water and in the benches' sea (sampled on
+/// the step's grid, the default), in alternation: the sea at t = 0 (criterion's instant),
+/// and cycling through 64 instants over 14 s (two peak periods), which is what a simulation
+/// pays on average as crests and troughs pass the hull.
+fn seas() {
+    let (hull, pose) = (wigley_hull::<f32>(), wigley_heeled::<f32>());
+    let view = hull.as_hull();
+    let n = view.triangles().len();
+    let (flat, sea) = (FlatWater::new(0.0f32), bench_sea());
+    let (motion, params) = every_force::<f32>();
+    let still = StepInput::new(pose, &flat).dt(1.0 / 60.0).motion(motion).params(params);
+    let waves = StepInput::new(pose, &sea).dt(1.0 / 60.0).motion(motion).params(params);
+    let (mut a, mut b, mut c) = (Scratch::new(&view), Scratch::new(&view), Scratch::new(&view));
+    let mut instant = 0u32;
+    rounds(
+        &format!("wigley 30°, every force: flat / sea, {n}"),
+        n,
+        128,
+        &mut [
+            ("flat", &mut || _ = black_box(a.compute(&view, black_box(&still)))),
+            ("sea t=0", &mut || _ = black_box(b.compute(&view, black_box(&waves)))),
+            ("sea over 14 s", &mut || {
+                instant = (instant + 1) % 64;
+                let at = waves.time(instant as f32 * (14.0 / 64.0));
+                _ = black_box(c.compute(&view, black_box(&at)));
+            }),
+        ],
+    );
+}
+
 fn main() {
     let flat = FlatWater::new(0.0f32);
     let grid = bench_grid();
@@ -110,4 +145,5 @@ fn main() {
             ],
         );
     }
+    seas();
 }

@@ -27,12 +27,12 @@ pub fn bench_waves(n: usize) -> AiryWaves<f32, Vec<WaveComponent<f32>>> {
     AiryWaves::new(components, 0.0, None).expect("the benches' waves are valid")
 }
 
-/// The seed's WaterController as the benches use it: a 65 × 65 grid at 0.1 m centred on the
 /// The benches' sea: JONSWAP, Hs 2 m, Tp 7 s, spreading 8, 32 components (`jonswap32`).
 pub fn bench_sea() -> AiryWaves<f32, Vec<WaveComponent<f32>>> {
     SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).airy::<f32>(32).expect("a valid sea")
 }
 
+/// The seed's WaterController as the benches use it: a 65 × 65 grid at 0.1 m centred on the
 /// heeled pose's body, filled from [`bench_waves`]`(8)` at time 0.
 pub fn bench_grid() -> HeightField<f32, Vec<f32>> {
     let mut grid = HeightField::allocate(65, 65, [0.0f32, 0.0], 0.1, 0.0).expect("a 65 × 65 grid");

@@ -265,3 +265,72 @@ fn a_sampled_grid_answers_only_for_its_time_and_within_its_bounds() {
         assert!((e - waves.elevation(x, z, 2.0).unwrap()).abs() < 0.01, "at ({x}, {z})");
     }
 }
+
+/// What the step asks a grid in one read per vertex (`pressure_head_and_velocity_lanes`)
+/// equals its two separate answers exactly: the heads of `pressure_head_lanes` and the
+/// velocities of `velocity_lanes`, wet and dry lanes, groups all above the surface, deep and
+/// finite depth, with a current; a grid without velocities, or with the surface-following
+/// pressure (nothing to share), leaves them to the second pass.
+fn one_read_matches_the_two<T: Real>() {
+    let deep = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).airy::<T>(32).unwrap();
+    let shallow = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).with_depth(6.0).airy::<T>(32).unwrap();
+    let t = T::lit;
+    let region = |velocity| SampleRegion {
+        min: Point3::new(t(-5.0), t(-1.5), t(-1.0)),
+        max: Point3::new(t(5.0), t(1.0), t(1.0)),
+        points: 5000,
+        velocity,
+    };
+    let mut data = vec![T::zero(); hull_core::step::wave_grid_len(5000)];
+    let mut groups = 0;
+    for waves in [deep, shallow] {
+        for pressure in [WavePressure::Linear, WavePressure::SurfaceFollowing] {
+            let waves = waves.clone().with_pressure(pressure);
+            for velocity in [true, false] {
+                let grid = waves.sample_grid(&region(velocity), t(1.5), &mut data).unwrap().expect("a grid");
+                let grid = grid.with_current(Vector3::new(t(0.7), t(0.0), t(-0.3)));
+                for g in 0..40 {
+                    // Odd groups straddle the surface; every fourth lies above it.
+                    let lift = if g % 4 == 0 { t(2.5) } else { T::zero() };
+                    let mut x = [T::zero(); 8];
+                    let (mut y, mut z) = (x, x);
+                    for l in 0..8 {
+                        let s = t((g * 8 + l) as f64);
+                        (x[l], y[l], z[l]) =
+                            (t(-4.9) + s * t(0.03), (s * t(0.77)).sin() * t(1.2) + lift, (s * t(1.3)).cos());
+                    }
+                    let mut heights = [T::zero(); 8];
+                    grid.elevation_lanes(&x, &z, t(1.5), &mut heights).unwrap();
+                    for l in 0..8 {
+                        heights[l] = y[l] - heights[l];
+                    }
+                    let mut heads = heights;
+                    grid.pressure_head_lanes(&x, &y, &z, t(1.5), &mut heads).unwrap();
+                    let mut u = [Vector3::zeros(); 8];
+                    grid.velocity_lanes(&x, &y, &z, &heights, t(1.5), &mut u);
+                    let (mut fused_heads, mut fused_u) = (heights, [Vector3::repeat(t(9.0)); 8]);
+                    let both = grid
+                        .pressure_head_and_velocity_lanes(&x, &y, &z, t(1.5), &mut fused_heads, &mut fused_u)
+                        .unwrap();
+                    // Only with both sampled is there one read to share.
+                    let shared = velocity && pressure == WavePressure::Linear;
+                    assert_eq!(both, shared, "{pressure:?}, depth {:?}", waves.depth());
+                    assert_eq!(fused_heads, heads, "group {g}, {pressure:?}, depth {:?}", waves.depth());
+                    if shared {
+                        assert_eq!(fused_u, u, "group {g}, {pressure:?}, depth {:?}", waves.depth());
+                    } else {
+                        assert_eq!(fused_u, [Vector3::repeat(t(9.0)); 8], "velocities left alone");
+                    }
+                    groups += usize::from(heights.iter().any(|h| *h < T::zero()));
+                }
+            }
+        }
+    }
+    assert!(groups > 100, "only {groups} groups had a lane under water");
+}
+
+#[test]
+fn one_read_gives_the_heads_and_velocities_of_two() {
+    one_read_matches_the_two::<f64>();
+    one_read_matches_the_two::<f32>();
+}

@@ -24,7 +24,7 @@
 //! coordinates (`G_ws + R (v − G)`), so a ship 10 km from the origin keeps its torque to the
 //! precision of its own size, even in `f32`.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 use crate::Real;
 use crate::blocks::TriangleBlock;
@@ -322,7 +322,11 @@ fn sum<T: Real, W: WaterSurface<T> + ?Sized, Q: WaterSurface<T> + ?Sized, S: Pie
         }
         false => None,
     };
-    let heights = frame.heights(hull, pose, query, time, above, points_ws, heights)?;
+    // Compiled apart with and without the water's velocity: the loop without it stays lean.
+    let (heights, pending) = match above {
+        Some(_) => frame.heights::<true, _>(hull, pose, query, time, above, points_ws, heights)?,
+        None => frame.heights::<false, _>(hull, pose, query, time, above, points_ws, heights)?,
+    };
     let relative_velocity = motion.linear_velocity - water.velocity(&frame.com_ws, time);
     let triangle_count = hull.triangles().len();
     let mut breakdown = ForceBreakdown::zero();
@@ -332,17 +336,8 @@ fn sum<T: Real, W: WaterSurface<T> + ?Sized, Q: WaterSurface<T> + ?Sized, S: Pie
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
             (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
                 let velocities = &mut water_velocities[..n];
-                water_velocities_of_wet_triangles(
-                    hull.triangles(),
-                    &points_ws[..n],
-                    per_vertex,
-                    query,
-                    time,
-                    velocities,
-                )?;
-                for u in velocities.iter_mut().filter(|u| u.x.is_finite()) {
-                    *u = to_body * *u;
-                }
+                let query_frame = QueryFrame { points_ws: &points_ws[..n], water: query, time, to_body: &to_body };
+                water_velocities_of_wet_triangles(hull.triangles(), per_vertex, &query_frame, pending, velocities)?;
                 WaterVelocity::PerVertex(velocities)
             }
             _ => WaterVelocity::Uniform(Vector3::zeros()),
@@ -430,7 +425,7 @@ fn finish<T: Real>(
 fn rotate_lanes<T: Real>(
     vertices: &[Point3<T>; LANES],
     center_of_mass: &Point3<T>,
-    rotation: &nalgebra::Matrix3<T>,
+    rotation: &Matrix3<T>,
 ) -> [[T; LANES]; 3] {
     // Plain loops: `array::from_fn` here is left as calls, not inlined.
     let [dx, dy, dz] = offsets_lanes(vertices, center_of_mass);
@@ -458,7 +453,7 @@ fn offsets_lanes<T: Real>(vertices: &[Point3<T>; LANES], center_of_mass: &Point3
 
 /// `R (v − G)` of one vertex, in the order of [`rotate_lanes`] (the same value to the bit).
 #[inline(always)]
-fn rotate_one<T: Real>(vertex: &Point3<T>, center_of_mass: &Point3<T>, rotation: &nalgebra::Matrix3<T>) -> Vector3<T> {
+fn rotate_one<T: Real>(vertex: &Point3<T>, center_of_mass: &Point3<T>, rotation: &Matrix3<T>) -> Vector3<T> {
     let d = vertex - center_of_mass;
     let row = |r: usize| rotation[(r, 0)] * d.x + rotation[(r, 1)] * d.y + rotation[(r, 2)] * d.z;
     Vector3::new(row(0), row(1), row(2))
@@ -470,7 +465,7 @@ fn rotate_one<T: Real>(vertex: &Point3<T>, center_of_mass: &Point3<T>, rotation:
 fn elevation_above_bounds<T: Real, W: WaterSurface<T> + ?Sized>(
     hull: &Hull<'_, T>,
     pose: &BodyPose<T>,
-    rotation: &nalgebra::Matrix3<T>,
+    rotation: &Matrix3<T>,
     com_ws: Point3<T>,
     water: &W,
     time: T,
@@ -523,80 +518,118 @@ fn hull_damping<T: Real>(
     damping_wrench(damping, ratio, relative_velocity, motion.angular_velocity)
 }
 
-/// The water's velocity at the vertices of the triangles with a vertex under water (the only
-/// ones that have pieces, so the only ones the pass reads); the other entries are left NaN.
-/// Dry triangles are about half of a floating hull, and in waves the velocity (a sine, a
-/// cosine and an exponential per component) is most of the hydrodynamic cost.
+/// Where the velocity pass asks the water: the vertices' world points, the water (or its
+/// grid), the time, and the rotation to the body frame `Rᵀ`.
+struct QueryFrame<'q, T: Real, W: ?Sized> {
+    points_ws: &'q [Point3<T>],
+    water: &'q W,
+    time: T,
+    to_body: &'q Matrix3<T>,
+}
+
+/// The water's velocity (body frame) at the `pending` vertices of the height pass
+/// (`velocities[v] = (h, NaN, NaN)`, `h` the height above the surface) that a wet
+/// triangle needs, and NaN at the others: dry triangles are about half of a floating hull,
+/// and waves summed at each vertex make the velocity most of the hydrodynamic cost.
 fn water_velocities_of_wet_triangles<T: Real, W: WaterSurface<T> + ?Sized>(
     triangles: &[[u32; 3]],
-    points_ws: &[Point3<T>],
     heads: &[T],
-    water: &W,
-    time: T,
+    query: &QueryFrame<'_, T, W>,
+    pending: usize,
     velocities: &mut [Vector3<T>],
 ) -> Result<(), StepError> {
-    // On entry `velocities[v].x` holds the height above the surface `y − η` that the height
-    // pass kept (`heads` may be pressure heads); `y` marks the vertices needed (0) or not
-    // (NaN). A head and its height have the same sign.
-    let nan = T::lit(f64::NAN);
-    for u in velocities.iter_mut() {
-        u.y = nan;
+    if pending == 0 {
+        return Ok(());
     }
-    for tri in triangles {
-        let [i, j, k] = tri.map(|v| v as usize);
-        if heads[i] < T::zero() || heads[j] < T::zero() || heads[k] < T::zero() {
-            for v in [i, j, k] {
-                velocities[v].y = T::zero();
+    // A pending vertex is needed when its `z` is 0. Fewer than eight pending are the last
+    // few vertices (the height pass gave the rest), asked without the scan. A head and its
+    // height have the same sign.
+    let n = velocities.len();
+    if pending < QUERY_LANES {
+        velocities[n - pending..].iter_mut().for_each(|u| u.z = T::zero());
+    } else {
+        for tri in triangles {
+            let [i, j, k] = tri.map(|v| v as usize);
+            if heads[i] < T::zero() || heads[j] < T::zero() || heads[k] < T::zero() {
+                for v in [i, j, k] {
+                    let u = &mut velocities[v];
+                    if !u.y.is_finite() {
+                        u.z = T::zero();
+                    }
+                }
             }
         }
     }
     // The needed vertices eight at a time (the last group padded with its first vertex).
+    let nan = T::lit(f64::NAN);
     let mut group = [0usize; QUERY_LANES];
     let mut count = 0;
     for vertex in 0..velocities.len() {
-        if !velocities[vertex].y.is_finite() {
-            velocities[vertex] = Vector3::repeat(nan);
+        let u = &mut velocities[vertex];
+        if u.y.is_finite() {
+            continue;
+        }
+        if u.z != T::zero() {
+            *u = Vector3::repeat(nan);
             continue;
         }
         group[count] = vertex;
         count += 1;
         if count == QUERY_LANES {
-            velocities_of_group(&group, count, points_ws, water, time, velocities)?;
+            velocities_of_group(&group, count, query, velocities)?;
             count = 0;
         }
     }
     if count > 0 {
         let first = group[0];
         group[count..].fill(first);
-        velocities_of_group(&group, count, points_ws, water, time, velocities)?;
+        velocities_of_group(&group, count, query, velocities)?;
     }
     Ok(())
 }
 
-/// The water's velocity at the vertices `group[..count]` (heights above the surface in
-/// `velocities[v].x`), by [`WaterSurface::velocity_lanes`].
+/// The water's velocity (body frame) at the vertices `group[..count]` (heights above the
+/// surface in `velocities[v].x`), by [`WaterSurface::velocity_lanes`].
 #[inline]
 fn velocities_of_group<T: Real, W: WaterSurface<T> + ?Sized>(
     group: &[usize; QUERY_LANES],
     count: usize,
-    points_ws: &[Point3<T>],
-    water: &W,
-    time: T,
+    query: &QueryFrame<'_, T, W>,
     velocities: &mut [Vector3<T>],
 ) -> Result<(), StepError> {
-    let x = group.map(|v| points_ws[v].x);
-    let y = group.map(|v| points_ws[v].y);
-    let z = group.map(|v| points_ws[v].z);
+    let points = query.points_ws;
+    let x = group.map(|v| points[v].x);
+    let y = group.map(|v| points[v].y);
+    let z = group.map(|v| points[v].z);
     let heights = group.map(|v| velocities[v].x);
     let mut out = [Vector3::zeros(); QUERY_LANES];
-    water.velocity_lanes(&x, &y, &z, &heights, time, &mut out);
+    query.water.velocity_lanes(&x, &y, &z, &heights, query.time, &mut out);
     for (&vertex, u) in group[..count].iter().zip(&out) {
         if !u.iter().all(|c| c.is_finite()) {
             return Err(StepError::NonFiniteWaterVelocity { vertex });
         }
-        velocities[vertex] = *u;
+        velocities[vertex] = query.to_body * *u;
     }
     Ok(())
+}
+
+/// `out[l] = Rᵀ u[l]` for the lanes `out` has: world velocities to the body frame, in
+/// lanes. `Some(l)`, and nothing written, when velocity `l` is not finite.
+#[inline(always)]
+fn to_body_lanes<T: Real>(r: &Matrix3<T>, u: &[Vector3<T>; LANES], out: &mut [Vector3<T>]) -> Option<usize> {
+    if let Some(l) = u[..out.len()].iter().position(|u| !u.iter().all(|c| c.is_finite())) {
+        return Some(l);
+    }
+    let (x, y, z) = (u.map(|u| u.x), u.map(|u| u.y), u.map(|u| u.z));
+    for (l, out) in out.iter_mut().enumerate() {
+        // Rᵀ's rows are R's columns.
+        *out = Vector3::new(
+            r.m11 * x[l] + r.m21 * y[l] + r.m31 * z[l],
+            r.m12 * x[l] + r.m22 * y[l] + r.m32 * z[l],
+            r.m13 * x[l] + r.m23 * y[l] + r.m33 * z[l],
+        );
+    }
+    None
 }
 
 /// The body frame of the step: the blocks, the rotation and the blocks' origin.
@@ -629,11 +662,14 @@ impl<'a, T: Real> BodyFrame<'a, T> {
 
     /// The corner heights: linear in the body-frame position in still water,
     /// `h(v) = (G_y − η) + k · (v − G)` with `k = Rᵀ ŷ` (the world's up in the body frame);
-    /// otherwise, or with `per_vertex` (the water's velocity is wanted at the vertices), one
-    /// water query per vertex into `heights`, and with `per_vertex` the world points into
-    /// `points_ws`.
+    /// otherwise, or with `above` (the water's velocity is wanted at the vertices), one
+    /// water query per vertex into `heights`, and with `above` the world points into
+    /// `points_ws` and into `above[v]` either the water's velocity (body frame), where the
+    /// water gives it with the head ([`WaterSurface::pressure_head_and_velocity_lanes`]), or
+    /// `(h, NaN, NaN)`, pending, with `h` the height above the surface. Also returns how many
+    /// are pending.
     #[allow(clippy::too_many_arguments)]
-    fn heights<'h, W: WaterSurface<T> + ?Sized>(
+    fn heights<'h, const VELOCITY: bool, W: WaterSurface<T> + ?Sized>(
         &self,
         hull: &Hull<'_, T>,
         pose: &BodyPose<T>,
@@ -642,7 +678,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         mut above: Option<&mut [Vector3<T>]>,
         points_ws: &mut [Point3<T>],
         heights: &'h mut [T],
-    ) -> Result<HeightSource<'h, T>, StepError> {
+    ) -> Result<(HeightSource<'h, T>, usize), StepError> {
         let per_vertex = above.is_some();
         if !time.is_finite() {
             return Err(StepError::NonFinitePose);
@@ -659,7 +695,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             if !(h0.abs() + height_reach(hull, &hull.properties().centroid, &k)).is_finite() {
                 return Err(StepError::NonFiniteResult);
             }
-            return Ok(HeightSource::Linear { k, h0 });
+            return Ok((HeightSource::Linear { k, h0 }, 0));
         }
         let n = hull.vertices().len();
         if per_vertex {
@@ -681,6 +717,8 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             false => (&mut [][..], &mut [][..]),
         };
         let (height_chunks, height_rest) = heights.as_chunks_mut::<LANES>();
+        let nan = T::lit(f64::NAN);
+        let mut pending = 0;
         for (c, (vertices, h)) in vertex_chunks.iter().zip(height_chunks).enumerate() {
             let [x, y, z] = rotate_lanes(vertices, &center_of_mass, r);
             let (mut world_x, mut world_y, mut world_z) = ([T::zero(); LANES], [T::zero(); LANES], [T::zero(); LANES]);
@@ -697,17 +735,29 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                 highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
                 h[l] = (com_ws.y - h[l]) + y[l];
             }
-            // The heights above the surface, kept for the water's velocity per vertex.
-            if let Some(above) = above.as_deref_mut() {
-                for l in 0..LANES {
-                    above[c * LANES + l].x = h[l];
-                }
-            }
             // Heights to pressure heads (waves with linear pressure; nothing by default).
-            // A non-finite elevation gives a non-finite head.
-            water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
+            // A non-finite elevation gives a non-finite head. With the water's velocity
+            // per vertex, the velocities too where the water gives them in the same query;
+            // else the heights above the surface, kept for the velocity pass.
+            if let Some(above) = above.as_deref_mut().filter(|_| VELOCITY) {
+                let (height, mut u) = (*h, [Vector3::zeros(); LANES]);
+                let above = &mut above[c * LANES..(c + 1) * LANES];
+                if water.pressure_head_and_velocity_lanes(&world_x, &world_y, &world_z, time, h, &mut u)? {
+                    if let Some(l) = to_body_lanes(r, &u, above) {
+                        return Err(StepError::NonFiniteWaterVelocity { vertex: c * LANES + l });
+                    }
+                } else {
+                    for (a, h) in above.iter_mut().zip(height) {
+                        *a = Vector3::new(h, nan, nan);
+                    }
+                    pending += LANES;
+                }
+            } else {
+                water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
+            }
             finite &= h.iter().all(|h| h.is_finite());
         }
+        // The last few vertices one by one; their velocities, if wanted, are pending.
         let mut rest_points = [Point3::origin(); LANES];
         let mut rest_y = [T::zero(); LANES];
         for (l, v) in vertex_rest.iter().enumerate() {
@@ -724,7 +774,8 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             highest_seen[l] = if *h > highest_seen[l] { *h } else { highest_seen[l] };
             *h = (com_ws.y - *h) + y;
             if let Some(above) = above.as_deref_mut() {
-                above[first_rest + l].x = *h;
+                above[first_rest + l] = Vector3::new(*h, nan, nan);
+                pending += 1;
             }
         }
         water.pressure_heads(rest_points, time, height_rest)?;
@@ -741,7 +792,8 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             let scale = com_ws.y.abs() + highest.abs() + height_reach(hull, &center_of_mass, &k);
             HeightFloor { k, h0: self.still_water_h0(&k, highest), slack: scale * T::default_epsilon() * T::lit(16.0) }
         });
-        Ok(HeightSource::PerVertex { heights, floor: floor.filter(|f| f.h0.is_finite() && f.slack.is_finite()) })
+        let floor = floor.filter(|f| f.h0.is_finite() && f.slack.is_finite());
+        Ok((HeightSource::PerVertex { heights, floor }, pending))
     }
 
     /// The world box around the hull's (body-frame) bounding box in this pose, for a grid

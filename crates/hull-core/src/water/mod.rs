@@ -107,6 +107,33 @@ pub trait WaterSurface<T: Real> {
         Ok(())
     }
 
+    /// [`WaterSurface::pressure_head_lanes`] and, where the surface answers both from one
+    /// query, the water's velocity at the same eight points: `heads` as there, and on
+    /// `Ok(true)` `velocities[l]` the velocity (m/s, world frame) that
+    /// [`WaterSurface::velocity_lanes`] gives with the heights `heads` held on entry, at every
+    /// lane, above the surface too. On `Ok(false)` the velocities are left alone and the step
+    /// asks `velocity_lanes` for the vertices of the wet triangles only. The default is that:
+    /// for waves summed at each point, a velocity at every vertex costs more than the scan
+    /// for the wet triangles saves. Waves sampled on a grid answer both from one read of
+    /// their cell, which is what makes their step cheap.
+    ///
+    /// A surface that wraps another may forward it only if it forwards both
+    /// `pressure_head_lanes` and `velocity_lanes` unchanged.
+    #[inline]
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let _ = velocities;
+        self.pressure_head_lanes(x, y, z, time, heads)?;
+        Ok(false)
+    }
+
     /// [`WaterSurface::pressure_head_lanes`] for a slice of world points (the step's last
     /// few vertices): `heads[i]` holds `yᵢ − η` on entry. The default loops over the lanes
     /// method eight at a time, padding with points above the surface.
@@ -253,6 +280,18 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
     #[inline]
     fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
         (**self).pressure_heads(points, time, heads)
+    }
+    #[inline]
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        (**self).pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
     }
     #[inline]
     fn sample_grid<'d>(

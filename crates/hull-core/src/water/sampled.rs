@@ -506,13 +506,38 @@ fn bilinear<T: Real>(u: T, v: T) -> [T; 4] {
 /// ends, one level `Δ` apart downwards (`dζ/dt = −Δ`).
 #[inline(always)]
 fn hermite<T: Real>(t: T, spacing: T, p0: T, s0: T, p1: T, s1: T) -> T {
+    hermite_with(&hermite_basis(t), spacing, p0, s0, p1, s1)
+}
+
+/// The cubic Hermite basis at `t`: `[h₀₀, h₀₁, h₁₀, h₁₁]`.
+#[inline(always)]
+fn hermite_basis<T: Real>(t: T) -> [T; 4] {
     let (t2, t3) = (t * t, t * t * t);
     let (two, three) = (T::lit(2.0), T::lit(3.0));
-    let h00 = two * t3 - three * t2 + T::one();
-    let h01 = three * t2 - two * t3;
-    let h10 = t3 - two * t2 + t;
-    let h11 = t3 - t2;
-    h00 * p0 + h01 * p1 - spacing * (h10 * s0 + h11 * s1)
+    [two * t3 - three * t2 + T::one(), three * t2 - two * t3, t3 - two * t2 + t, t3 - t2]
+}
+
+/// [`hermite`] from its basis at `t` ([`hermite_basis`]).
+#[inline(always)]
+fn hermite_with<T: Real>([h00, h01, h10, h11]: &[T; 4], spacing: T, p0: T, s0: T, p1: T, s1: T) -> T {
+    *h00 * p0 + *h01 * p1 - spacing * (*h10 * s0 + *h11 * s1)
+}
+
+/// Quantity `q` of eight lanes' runs (its value at `q`, its slope at `q + 1`, the lower
+/// level `P` after), by [`hermite_with`] with each lane's basis.
+#[inline(always)]
+fn profile_lanes<T: Real, const P: usize, const R: usize>(
+    runs: &[[T; R]; QUERY_LANES],
+    basis: &[[T; 4]; QUERY_LANES],
+    spacing: T,
+    q: usize,
+) -> [T; QUERY_LANES] {
+    let mut out = [T::zero(); QUERY_LANES];
+    for l in 0..QUERY_LANES {
+        let r = &runs[l];
+        out[l] = hermite_with(&basis[l], spacing, r[q], r[q + 1], r[P + q], r[P + q + 1]);
+    }
+    out
 }
 
 impl<'d, T: Real> SampledWaves<'d, T> {
@@ -656,6 +681,65 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (upper, lower)
     }
 
+    /// [`WaterSurface::pressure_head_and_velocity_lanes`] with `P` values per level (`P =`
+    /// `per_level`, the pressure's at `pressure` and the velocity's at `velocity`) and runs of
+    /// `R = 2P`: each lane's two levels whole from one run over its
+    /// cell's nodes, then the Hermite basis once per lane for every quantity. A group with
+    /// no lane under water reads the top level alone: at `t = 0` the Hermite gives the level's
+    /// values, so this is the general path's answer without its second level.
+    #[inline(always)]
+    fn heads_and_velocities<const P: usize, const R: usize>(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        [pressure, velocity]: [usize; 2],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        let (first, weights) = self.cells_lanes(x, z);
+        // Loop by loop over the lanes: `array::from_fn` here stays a call per lane.
+        let mut wet = [false; QUERY_LANES];
+        for l in 0..QUERY_LANES {
+            wet[l] = heads[l] < T::zero() && heads[l].is_finite();
+        }
+        let weights_of = |l: usize| [weights[0][l], weights[1][l], weights[2][l], weights[3][l]];
+        if !wet.iter().any(|&w| w) {
+            let top = self.level_offset(0) + velocity;
+            for (l, u) in velocities.iter_mut().enumerate() {
+                let run = self.run::<VELOCITY_PLANES>(&self.corners(first[l]), top, &weights_of(l));
+                *u = Vector3::new(run[0], run[4], run[2]) + self.current;
+            }
+            return;
+        }
+        let (mut eta, mut zeta) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
+        for l in 0..QUERY_LANES {
+            eta[l] = (y[l] - self.mean_level) - heads[l];
+            // Zero at and above the surface, where both read the top level alone.
+            zeta[l] = stretched_depth(heads[l], eta[l], self.depth);
+        }
+        let (m, t) = self.levels_lanes(&zeta);
+        let mut runs = [[T::zero(); R]; QUERY_LANES];
+        for (l, run) in runs.iter_mut().enumerate() {
+            *run = self.run::<R>(&self.corners(first[l]), self.level_offset(m[l]), &weights_of(l));
+        }
+        let mut basis = [[T::zero(); 4]; QUERY_LANES];
+        for l in 0..QUERY_LANES {
+            basis[l] = hermite_basis(t[l]);
+        }
+        let profile = |q: usize| profile_lanes::<T, P, R>(&runs, &basis, self.level_spacing, q);
+        let (ux, uz, uy) = (profile(velocity), profile(velocity + 2), profile(velocity + 4));
+        for l in 0..QUERY_LANES {
+            velocities[l] = Vector3::new(ux[l], uy[l], uz[l]) + self.current;
+        }
+        let dynamic = profile(pressure);
+        for l in 0..QUERY_LANES {
+            if wet[l] {
+                heads[l] = ((heads[l] + eta[l]) - dynamic[l]).min(T::zero());
+            }
+        }
+    }
+
     /// Where level `m`'s values begin in a record.
     #[inline(always)]
     fn level_offset(&self, m: usize) -> usize {
@@ -728,7 +812,7 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
     }
 
     /// Bilinear in the cell, lane by lane; a non-finite point gives a non-finite elevation.
-    #[inline]
+    #[inline(always)]
     fn elevation_lanes(
         &self,
         x: &[T; QUERY_LANES],
@@ -779,6 +863,38 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
             }
         }
         Ok(())
+    }
+
+    /// Both from one read of each lane's cell and levels, when the grid holds both the linear
+    /// pressure and the velocity: the velocity at every lane (as
+    /// [`SampledWaves::velocity_lanes`]), the head at the wet ones (as
+    /// [`SampledWaves::pressure_head_lanes`], bit for bit: the same sums in the same order).
+    /// Otherwise `Ok(false)`, as the default.
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        self.check_time(time)?;
+        // With the surface-following pressure there is no read to share: a velocity at every
+        // vertex would cost more than the scan for the wet triangles saves.
+        let (Some(velocity), Some(pressure)) = (self.velocity, self.pressure) else {
+            self.pressure_head_lanes(x, y, z, time, heads)?;
+            return Ok(false);
+        };
+        self.heads_and_velocities::<{ PRESSURE_PLANES + VELOCITY_PLANES }, 16>(
+            x,
+            y,
+            z,
+            [pressure, velocity],
+            heads,
+            velocities,
+        );
+        Ok(true)
     }
 
     fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
