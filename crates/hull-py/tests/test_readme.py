@@ -1,19 +1,26 @@
-"""The README's Python examples run as written."""
+"""The README's Python examples run as written (scripts/readme-python runs them)."""
 
 from __future__ import annotations
 
-import os
+import importlib.machinery
+import importlib.util
 import pathlib
-import re
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 READMES = [ROOT / "README.md", ROOT / "crates" / "hull-py" / "README.md"]
 
 
+def _readme_python():  # type: ignore[no-untyped-def]
+    path = ROOT / "scripts" / "readme-python"
+    loader = importlib.machinery.SourceFileLoader("readme_python", str(path))
+    spec = importlib.util.spec_from_loader("readme_python", loader)
+    assert spec is not None
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
 def test_readme_python_blocks_run() -> None:
-    os.environ.setdefault("MPLBACKEND", "Agg")
+    readme_python = _readme_python()
     for readme in READMES:
-        blocks = re.findall(r"```python\n(.*?)```", readme.read_text(encoding="utf-8"), flags=re.S)
-        assert len(blocks) >= 2, readme
-        for block in blocks:
-            exec(compile(block, str(readme), "exec"), {})
+        assert readme_python.run(readme) >= 2, readme
