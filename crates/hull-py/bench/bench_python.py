@@ -4,7 +4,9 @@
 
 Prints µs per call and ns per triangle: `hull.compute` on a 12-triangle cube and a
 ~20k-triangle sphere, `Solver.compute` (buffers kept), `Solver.compute_batch` over 10 000
-poses, and trimesh's plane slice + cap + mass properties for the same hull and pose.
+poses, and trimesh's plane slice + cap + mass properties for the same hull and pose; issue
+17's sea in the batch; and the analysis on the Wigley hull (equilibrium, a GZ curve), with
+how many poses each computed and its time in batched hydrostatic poses.
 """
 
 from __future__ import annotations
@@ -59,6 +61,7 @@ def main() -> None:
             t_batch = per_call(lambda: solver.compute_batch(water, positions, quats, params=hs), 1)
             rows.append((f"Solver.compute_batch, {name}, per pose", n, t_batch / poses))
     rows.extend(sea_batch())
+    rows.extend(analysis())
     print(f"{'call':<45} {'triangles':>9} {'µs per call':>12} {'ns per triangle':>16}")
     for label, n, t in rows:
         print(f"{label:<45} {n:>9} {t * 1e6:>12.2f} {t * 1e9 / n:>16.2f}")
@@ -93,6 +96,29 @@ def sea_batch() -> list[tuple[str, int, float]]:
             )
 
         rows.append((f"compute_batch, Wigley, every force, {label}", n, min(per_call(batch, 1) for _ in range(3)) / poses))
+    return rows
+
+
+def analysis() -> list[tuple[str, int, float]]:
+    """Issue 18's analysis targets on the 9 478-triangle Wigley hull: `equilibrium` from
+    upright and from 30° of heel (at most 50 poses), and a 19-angle GZ curve, 0–90° (at
+    most 20 poses per angle); each also as a multiple of one batched hydrostatic pose."""
+    h = hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 60, 26)
+    n = len(h.triangles)
+    mass, com = 0.5 * 1025.0 * h.volume, (0.0, -0.1, 0.0)
+    solver, hs = hull.Solver(h), hull.Params.hydrostatics_only()
+    poses = 200
+    positions = np.tile([0.0, -0.1, 0.0], (poses, 1))
+    quats = np.tile([0.0, 0.0, 0.0, 1.0], (poses, 1))
+    batched = min(per_call(lambda: solver.compute_batch(hull.FlatWater(), positions, quats, params=hs), 1) for _ in range(3)) / poses
+    rows = [("compute_batch, Wigley, hydrostatics, per pose", n, batched)]
+    for label, heel in [("upright", 0.0), ("from 30°", 30.0)]:
+        eq = hull.equilibrium(h, mass, com, heel=heel)
+        t = min(per_call(lambda: hull.equilibrium(h, mass, com, heel=heel), 3) for _ in range(3))
+        rows.append((f"equilibrium, Wigley, {label}: {eq.poses} poses, {t / batched:.0f} batched", n, t))
+    angles = np.arange(0.0, 91.0, 5.0)
+    t = min(per_call(lambda: hull.gz_curve(h, mass, com, angles), 1) for _ in range(3))
+    rows.append((f"gz_curve, Wigley, 19 angles: {t / batched / 19:.1f} batched per angle", n, t))
     return rows
 
 

@@ -92,3 +92,111 @@ def test_analysis_weighs_with_the_waters_gravity() -> None:
         np.testing.assert_allclose(curve.gz, reference.gz, rtol=1e-6, atol=1e-9)
     with pytest.raises(hull.WaterError, match="gravity"):
         hull.FlatWater(0.0, gravity=0.0)
+
+
+class _CountingSolver:
+    """hull.Solver, counting the poses computed through it."""
+
+    poses = 0
+
+    def __init__(self, h: hull.Hull) -> None:
+        self._solver = hull._hull.Solver(h)
+
+    def compute(self, *args: object, **kwargs: object) -> hull.Forces:
+        _CountingSolver.poses += 1
+        return self._solver.compute(*args, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.fixture
+def counting(monkeypatch: pytest.MonkeyPatch) -> type[_CountingSolver]:
+    monkeypatch.setattr(hull, "Solver", _CountingSolver)
+    _CountingSolver.poses = 0
+    return _CountingSolver
+
+
+def _wigley() -> hull.Hull:
+    return hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 60, 26)
+
+
+EQUILIBRIA = {
+    "barge": (lambda: hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 3.0))), 0.3, None, 0.0, 0.0),
+    "barge heeled and trimmed, off centre": (
+        lambda: hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 3.0))), 0.5, (0.3, -0.2, 0.2), 20.0, 5.0,
+    ),
+    "wigley from 30 degrees": (_wigley, 0.5, (0.0, -0.1, 0.0), 30.0, 0.0),
+    "sphere, off-centre mass": (lambda: hull.Hull.from_trimesh(trimesh.creation.icosphere(subdivisions=4)), 0.3, (0.2, 0.0, 0.1), 0.0, 0.0),
+}
+
+
+@pytest.mark.parametrize("case", list(EQUILIBRIA))
+def test_equilibrium_costs_at_most_fifty_poses(case: str, counting: type[_CountingSolver]) -> None:
+    make, fraction, com, heel, trim = EQUILIBRIA[case]
+    h = make()
+    mass = fraction * RHO * h.volume
+    eq = hull.equilibrium(h, mass, com, heel=heel, trim=trim)
+    assert eq.converged
+    assert counting.poses == eq.poses
+    assert eq.poses <= 50, f"{case}: {eq.poses} poses"
+    weight = mass * 9.81
+    size = float(np.linalg.norm(h.bounds[1] - h.bounds[0]))
+    assert np.max(np.abs(eq.force)) < 1e-9 * weight
+    assert np.max(np.abs(eq.torque[[0, 2]])) < 1e-9 * weight * size
+    # At rest the hull displaces its mass, to the solver's own volume.
+    f = hull.compute(h, hull.FlatWater(), eq.position, eq.rotation, center_of_mass=com)
+    assert f.displaced_volume == pytest.approx(mass / RHO, rel=1e-9)
+
+
+def test_equilibrium_says_when_it_did_not_converge() -> None:
+    h = _wigley()
+    mass = 0.5 * RHO * h.volume
+    eq = hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel=30.0, max_iterations=1)
+    assert not eq.converged
+    assert abs(eq.heel) > 1.0  # one damped step from 30 degrees is not yet upright
+    assert hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel=30.0).converged
+
+
+def _bisected_gz(h: hull.Hull, mass: float, com: np.ndarray, angle: float) -> float:
+    """GZ by 100 bisection steps on the height: an oracle for the Newton solve."""
+    q = np.array([math.sin(math.radians(angle) / 2), 0.0, 0.0, math.cos(math.radians(angle) / 2)])
+    u, w = q[:3], q[3]
+    g = com + 2.0 * np.cross(u, np.cross(u, com) + w * com)
+    weight = mass * 9.81
+    lo, hi = -20.0, 20.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        f = hull.compute(h, hull.FlatWater(), np.array([0.0, mid, 0.0]) - g, q, center_of_mass=com)
+        lo, hi = (mid, hi) if f.force[1] > weight else (lo, mid)
+    f = hull.compute(h, hull.FlatWater(), np.array([0.0, 0.5 * (lo + hi), 0.0]) - g, q, center_of_mass=com)
+    return -float(f.torque[0]) / weight
+
+
+def test_gz_curve_costs_at_most_twenty_poses_per_angle(counting: type[_CountingSolver]) -> None:
+    h = _wigley()
+    mass, com = 0.5 * RHO * h.volume, np.array([0.0, 0.0, 0.0])
+    angles = np.arange(0.0, 91.0, 5.0)
+    curve = hull.gz_curve(h, mass, com, angles)
+    assert counting.poses <= 20 * len(angles), f"{counting.poses / len(angles):.1f} poses per angle"
+    for k in (1, 7, 18):
+        assert curve.gz[k] == pytest.approx(_bisected_gz(h, mass, com, angles[k]), abs=1e-9)
+
+
+def test_the_waterplane_stiffness_is_the_derivative_of_the_forces() -> None:
+    # hull._stiffness against central differences of the solver, heeled and trimmed with the
+    # centre of mass off the centre line: the analytic Jacobian the solves rely on.
+    h = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 3.0)))
+    com = np.array([0.3, -0.2, 0.2])
+    water = hull.FlatWater()
+    x = np.array([0.05, math.radians(12.0), math.radians(-7.0)])
+
+    def wrench(x: np.ndarray) -> tuple[np.ndarray, hull.Forces]:
+        f = hull.compute(h, water, *hull._pose(x[0], x[1], x[2], com), center_of_mass=com)
+        return np.array([f.force[1], f.torque[0], f.torque[2]]), f
+
+    _, f = wrench(x)
+    analytic = hull._stiffness(f, x[0], x[1], RHO * 9.81)
+    numeric = np.empty((3, 3))
+    for k, step in enumerate([1e-6, 1e-6, 1e-6]):
+        dx = np.zeros(3)
+        dx[k] = step
+        numeric[:, k] = (wrench(x + dx)[0] - wrench(x - dx)[0]) / (2 * step)
+    np.testing.assert_allclose(analytic, numeric, rtol=1e-5, atol=1e-5 * np.max(np.abs(numeric)))

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Callable, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -104,6 +104,7 @@ def _multiply(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDA
 
 
 def _rotate(q: npt.NDArray[np.float64], v: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """`v` (a vector or rows of them) turned by the unit quaternion `q` `(x, y, z, w)`."""
     u, w = q[:3], q[3]
     return np.asarray(v + 2.0 * np.cross(u, np.cross(u, v) + w * v), dtype=np.float64)
 
@@ -185,6 +186,11 @@ class Equilibrium:
     """Residual force (water plus weight), N."""
     torque: npt.NDArray[np.float64]
     """Residual torque about the centre of mass, N m."""
+    converged: bool = True
+    """Whether the residuals fell under ``tolerance`` within ``max_iterations``; when not,
+    the pose is the best found, and ``force`` and ``torque`` say how far it is from rest."""
+    poses: int = 0
+    """How many poses the solver computed to find it."""
 
 
 def _pose(
@@ -193,6 +199,119 @@ def _pose(
     q = _multiply(_quaternion(np.array([1.0, 0.0, 0.0]), heel), _quaternion(np.array([0.0, 0.0, 1.0]), trim))
     position = np.array([0.0, y, 0.0]) - _rotate(q, com)
     return position, q
+
+
+@dataclass(frozen=True)
+class _Waterplane:
+    """The waterplane of a pose from its waterline segments (world, m), horizontal
+    coordinates relative to a point ``(x0, z0)``: area ``a``, first moments ``sx = ∫x dA``,
+    ``sz = ∫z dA``, second moments ``ixx = ∫x² dA``, ``izz = ∫z² dA``, ``ixz = ∫xz dA``."""
+
+    a: float
+    sx: float
+    sz: float
+    ixx: float
+    izz: float
+    ixz: float
+
+
+def _waterplane(forces: Forces, x0: float, z0: float) -> _Waterplane:
+    # Green's theorem over the closed waterline, each segment's term `x1 z2 − x2 z1`; the
+    # cut orients every segment alike, so the signs are flipped together to a positive area.
+    seg = np.asarray(forces.waterline)
+    if seg.size == 0:
+        return _Waterplane(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    x1, z1, x2, z2 = seg[:, 0, 0] - x0, seg[:, 0, 2] - z0, seg[:, 1, 0] - x0, seg[:, 1, 2] - z0
+    c = x1 * z2 - x2 * z1
+    a = float(np.sum(c)) / 2.0
+    sign = -1.0 if a < 0.0 else 1.0
+    return _Waterplane(
+        a=sign * a,
+        sx=sign * float(np.sum(c * (x1 + x2))) / 6.0,
+        sz=sign * float(np.sum(c * (z1 + z2))) / 6.0,
+        ixx=sign * float(np.sum(c * (x1 * x1 + x1 * x2 + x2 * x2))) / 12.0,
+        izz=sign * float(np.sum(c * (z1 * z1 + z1 * z2 + z2 * z2))) / 12.0,
+        ixz=sign * float(np.sum(c * (2.0 * x1 * z1 + x1 * z2 + x2 * z1 + 2.0 * x2 * z2))) / 24.0,
+    )
+
+
+def _stiffness(forces: Forces, y: float, heel: float, rho_g: float) -> npt.NDArray[np.float64]:
+    """The hydrostatic stiffness of a pose of :func:`_pose` (centre of mass at ``(0, y, 0)``):
+    the derivatives of the vertical force and of the torques about x and z (about the centre
+    of mass) with respect to ``(y, heel, trim)``, exact in still water.
+
+    A heave ``δh`` and small rotations ``α`` (about world x) and ``γ`` (about world z) through
+    the centre of mass lift a waterplane point by ``δh + γ x − α z``; the displaced volume
+    changes by minus its integral over the waterplane, and its first moment about the centre
+    of mass by that layer's moment plus the rigid rotation of the submerged volume's moment
+    ``M = V (B − G)``. With ``τ = ρ g (−M_z, 0, M_x)``::
+
+        ∂F_y/∂(h, α, γ) = ρ g (−A, S_z, −S_x)
+        ∂τ_x/∂(h, α, γ) = ρ g (S_z, −(M_y + I_zz), I_xz)
+        ∂τ_z/∂(h, α, γ) = ρ g (−S_x, I_xz, −(M_y + I_xx))
+
+    (upright and symmetric, ``∂τ_x/∂α = −ρ g V GM``). The heel turns about world x; the trim,
+    after the heel, about ``(0, −sin φ, cos φ)``, whose vertical part, a yaw ``β``, turns the
+    torque with the body: ``∂τ/∂β = ŷ × τ = (τ_z, 0, −τ_x)``.
+    """
+    w = _waterplane(forces, 0.0, 0.0)
+    # The torques' rows by (heave, α, γ), before the trim's turn and yaw.
+    my = forces.displaced_volume * (float(forces.center_of_buoyancy[1]) - y) if w.a > 0.0 else 0.0
+    by_rotation = np.array(
+        [
+            [-w.a, w.sz, -w.sx],
+            [w.sz, -(my + w.izz), w.ixz],
+            [-w.sx, w.ixz, -(my + w.ixx)],
+        ]
+    )
+    jacobian = rho_g * by_rotation @ np.diag([1.0, 1.0, math.cos(heel)])
+    tau_x, tau_z = float(forces.torque[0]), float(forces.torque[2])
+    jacobian[1:, 2] += -math.sin(heel) * np.array([tau_z, -tau_x])
+    return jacobian
+
+
+class _Poses:
+    """A solver that counts the poses it computes."""
+
+    def __init__(self, hull: Hull, water: Water, com: npt.NDArray[np.float64]) -> None:
+        self.solver, self.water, self.com, self.count = Solver(hull), water, com, 0
+
+    def at(self, position: npt.NDArray[np.float64], q: npt.NDArray[np.float64]) -> Forces:
+        self.count += 1
+        return self.solver.compute(self.water, position, q, center_of_mass=self.com, params=_HYDROSTATICS)
+
+
+def _float_height(
+    lift: Callable[[float], Forces], weight: float, rho_g: float, start: float, reach: float, tolerance: float
+) -> tuple[float, Forces]:
+    """The height ``y`` where ``lift(y)`` carries ``weight``: Newton's method on the vertical
+    force with the waterplane's ``∂F/∂y = −ρ g A``, kept inside a bracket that it widens by
+    ``reach`` steps from ``start`` until the force changes sign, bisecting where Newton would
+    leave it. Stops at ``|F − W| ≤ tolerance W``."""
+    lo, hi = -math.inf, math.inf  # lift above the weight at lo, below it at hi
+    y = start
+    for _ in range(200):
+        f = lift(y)
+        excess = f.force[1] - weight
+        if abs(excess) <= tolerance * weight:
+            return y, f
+        if excess > 0.0:
+            lo = y
+        else:
+            hi = y
+        area = _waterplane(f, 0.0, 0.0).a
+        newton = y + excess / (rho_g * area) if area > 0.0 else math.nan
+        if math.isfinite(lo) and math.isfinite(hi):
+            if hi - lo <= 1e-15 * (1.0 + abs(y)):
+                return y, f
+            candidate = newton if lo < newton < hi else 0.5 * (lo + hi)
+        elif math.isfinite(newton) and abs(newton - y) <= reach:
+            candidate = newton
+        else:
+            # Out of the water or under it, or a step too long: walk towards the sign change.
+            candidate = y + reach if excess > 0.0 else y - reach
+        y = candidate
+    return y, f
 
 
 def equilibrium(
@@ -211,9 +330,14 @@ def equilibrium(
 
     The centre of mass is kept above the world origin; the height, heel (about body x) and trim
     (about body z) are solved by Newton's method on the vertical force and the two torques,
-    starting from a bisection on the height. It finds the equilibrium nearest the start, which
-    need not be stable (a cube of half the water's density has an unstable face-up
-    equilibrium). Raises :class:`ArgumentError` when the hull cannot carry the mass.
+    with the hydrostatic stiffness from the waterplane as the Jacobian (exact in still water;
+    in waves an approximation that the damped steps make do with), after the same method on
+    the height alone. About ten poses for a barge, twenty for a heeled start. It finds the
+    equilibrium nearest the start, which need not be stable (a cube of half the water's
+    density has an unstable face-up equilibrium). Raises :class:`ArgumentError` when the hull
+    cannot carry the mass; when the residuals do not fall under ``tolerance`` (relative to the
+    weight and the weight times the hull's size) within ``max_iterations``, returns the best
+    pose with ``converged=False``.
     """
     hull = _check_hull(hull)
     mass = _positive(mass, "mass")
@@ -222,57 +346,55 @@ def equilibrium(
     max_iterations = _count(max_iterations, "max_iterations", 1, 10_000)
     com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     water = FlatWater() if water is None else water
-    solver = Solver(hull)
     weight = _weight(mass, water.gravity)
+    rho_g = water.density * water.gravity
+    if rho_g * hull.volume < weight:
+        raise ArgumentError(f"mass: {mass} kg sinks this hull (fully submerged it displaces less)")
+    poses = _Poses(hull, water, com)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
+    scale = np.array([weight, weight * size, weight * size])
 
-    def residual(x: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], Forces, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        position, q = _pose(x[0], x[1], x[2], com)
-        f = solver.compute(water, position, q, center_of_mass=com, params=_HYDROSTATICS)
-        r = np.array([(f.force[1] - weight) / weight, f.torque[0] / (weight * size), f.torque[2] / (weight * size)])
-        return r, f, position, q
+    def residual(x: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], Forces]:
+        f = poses.at(*_pose(x[0], x[1], x[2], com))
+        return np.array([f.force[1] - weight, f.torque[0], f.torque[2]]) / scale, f
 
     x = np.array([0.0, math.radians(heel), math.radians(trim)])
-    # Height by bisection: lift grows as the hull goes down.
-    lo, hi = -size - abs(float(hull.bounds[0][1])) - 1.0, size + abs(float(hull.bounds[1][1])) + 1.0
-    if residual(np.array([lo, x[1], x[2]]))[0][0] < 0.0:
-        raise ArgumentError(f"mass: {mass} kg sinks this hull (fully submerged it displaces less)")
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        if residual(np.array([mid, x[1], x[2]]))[0][0] > 0.0:
-            lo = mid
-        else:
-            hi = mid
-    x[0] = 0.5 * (lo + hi)
-    steps = np.array([1e-7 * size, 1e-7, 1e-7])
+    # The height first, at the starting heel and trim, to a loose tolerance.
+    x[0], f = _float_height(lambda y: poses.at(*_pose(y, x[1], x[2], com)), weight, rho_g, 0.0, 0.25 * size, 1e-3)
+    r = np.array([f.force[1] - weight, f.torque[0], f.torque[2]]) / scale
+    converged = False
     for _ in range(max_iterations):
-        r, f, position, q = residual(x)
         if np.max(np.abs(r)) < tolerance:
+            converged = True
             break
-        jacobian = np.empty((3, 3))
-        for k in range(3):
-            dx = np.zeros(3)
-            dx[k] = steps[k]
-            jacobian[:, k] = (residual(x + dx)[0] - residual(x - dx)[0]) / (2.0 * steps[k])
+        jacobian = _stiffness(f, x[0], x[1], rho_g) / scale[:, None]
         try:
-            delta = np.linalg.lstsq(jacobian, -r, rcond=None)[0]
+            delta = np.linalg.solve(jacobian, -r)
         except np.linalg.LinAlgError:
-            break
+            delta = np.linalg.lstsq(jacobian, -r, rcond=None)[0]
         # Damped step: halve until the residual shrinks.
-        scale = 1.0
-        while scale > 1e-4 and np.max(np.abs(residual(x + scale * delta)[0])) >= np.max(np.abs(r)):
-            scale *= 0.5
-        x = x + scale * delta
-    r, f, position, q = residual(x)
-    lowest = _lowest_point_depth(hull, position, q, water)
+        step = 1.0
+        while True:
+            trial_r, trial_f = residual(x + step * delta)
+            if np.max(np.abs(trial_r)) < np.max(np.abs(r)) or step <= 1e-4:
+                break
+            step *= 0.5
+        if np.max(np.abs(trial_r)) >= np.max(np.abs(r)):
+            break  # no step helps: the best pose found
+        x, r, f = x + step * delta, trial_r, trial_f
+    else:
+        converged = bool(np.max(np.abs(r)) < tolerance)
+    position, q = _pose(x[0], x[1], x[2], com)
     return Equilibrium(
-        draft=lowest,
+        draft=_lowest_point_depth(hull, position, q, water),
         heel=math.degrees(x[1]),
         trim=math.degrees(x[2]),
         position=position,
         rotation=q,
         force=f.force - np.array([0.0, weight, 0.0]),
         torque=f.torque,
+        converged=converged,
+        poses=poses.count,
     )
 
 
@@ -470,7 +592,7 @@ def radiation_from_capytaine(
 
 
 def _lowest_point_depth(hull: Hull, position: npt.NDArray[np.float64], q: npt.NDArray[np.float64], water: Water) -> float:
-    world = np.array([_rotate(q, v) for v in hull.vertices]) + position
+    world = _rotate(q, np.asarray(hull.vertices, dtype=np.float64)) + position
     eta = np.asarray(water.height(world[:, 0], world[:, 2]))
     return float(np.max(eta - world[:, 1]))
 
@@ -521,27 +643,18 @@ def gz_curve(
     if not np.all(np.isfinite(angles)):
         raise ArgumentError("heel_degrees: NaN or infinite angle")
     water = FlatWater() if water is None else water
-    solver = Solver(hull)
     weight = _weight(mass, water.gravity)
+    rho_g = water.density * water.gravity
+    if rho_g * hull.volume < weight:
+        raise ArgumentError(f"mass: {mass} kg sinks this hull")
+    poses = _Poses(hull, water, com)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
     gz = np.empty_like(angles)
+    y = 0.0  # each angle starts from the last one's height
     for i, angle in enumerate(angles):
         q = _quaternion(a, math.radians(angle))
         g_offset = _rotate(q, com)
-
-        def lift(y: float) -> Forces:
-            return solver.compute(water, np.array([0.0, y, 0.0]) - g_offset, q, center_of_mass=com, params=_HYDROSTATICS)
-
-        lo, hi = -2.0 * size - 1.0, 2.0 * size + 1.0
-        if lift(lo).force[1] < weight:
-            raise ArgumentError(f"mass: {mass} kg sinks this hull")
-        for _ in range(80):
-            mid = 0.5 * (lo + hi)
-            if lift(mid).force[1] > weight:
-                lo = mid
-            else:
-                hi = mid
-        f = lift(0.5 * (lo + hi))
+        y, f = _float_height(lambda h: poses.at(np.array([0.0, h, 0.0]) - g_offset, q), weight, rho_g, y, 0.25 * size, 1e-12)
         gz[i] = -float(np.dot(f.torque, a)) / weight
     return GZCurve(heel=angles, gz=gz)
 
