@@ -96,6 +96,27 @@ impl NonNegative {
     }
 }
 
+/// A `time` argument, s: any real Python number (an int, a float, a numpy scalar), finite.
+/// Anything else is an `ArgumentError` naming the argument and what it got, not pyo3's bare
+/// `TypeError` ("must be real number, not str").
+#[derive(Clone, Copy, Debug)]
+pub struct Seconds(pub f64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Seconds {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let shown = || {
+            let kind = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+            format!("{kind} {}", obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into()))
+        };
+        let value = obj
+            .extract::<f64>()
+            .map_err(|_| argument(format!("time: expected a real number of seconds, got {}", shown())))?;
+        scalar(value, "time").map(Seconds)
+    }
+}
+
 /// Tolerance on `|q| = 1` and on `RᵀR = 𝟙` for rotations given by the caller.
 const ROTATION_TOLERANCE: f64 = 1e-6;
 

@@ -47,7 +47,19 @@ fn rows<'py>(py: Python<'py>, data: Vec<f64>, n: usize, width: usize) -> PyResul
 #[pymethods]
 impl PyHull {
     #[new]
-    fn py_new(vertices: &Bound<'_, PyAny>, triangles: &Bound<'_, PyAny>) -> PyResult<Self> {
+    // Both are required; a missing `triangles` is caught here to point to `from_trimesh`.
+    #[pyo3(signature = (vertices, triangles = None), text_signature = "(vertices, triangles)")]
+    fn py_new(vertices: &Bound<'_, PyAny>, triangles: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let Some(triangles) = triangles.filter(|t| !t.is_none()) else {
+            // A mesh object where the arrays were expected: name the constructor that takes it.
+            let mesh = vertices.hasattr("faces")? && vertices.hasattr("vertices")?;
+            return Err(argument(match mesh {
+                true => "Hull: got a mesh object; build it with hull.Hull.from_trimesh(mesh) (or Hull.load(path))",
+                false => {
+                    "Hull: expected vertices (n, 3) and triangles (m, 3); for a trimesh.Trimesh use hull.Hull.from_trimesh"
+                }
+            }));
+        };
         Self::from_parts(points(vertices, "vertices")?, crate::arrays::triangles(triangles, "triangles")?)
     }
 

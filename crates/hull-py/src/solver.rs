@@ -9,7 +9,7 @@ use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyDictMethods};
 
-use crate::arrays::{floats, scalar, to_numpy, vec3, vectors};
+use crate::arrays::{Seconds, floats, scalar, to_numpy, vec3, vectors};
 use crate::errors::{argument, step};
 use crate::hull::PyHull;
 use crate::water::{Water, water_of};
@@ -435,7 +435,10 @@ impl Solver {
 
     /// The forces on the hull at one pose (see `hull.compute`). Keeps the slamming history
     /// between calls when `dt` is given.
-    #[pyo3(signature = (water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = 0.0, params = None, dt = None, mass = None))]
+    #[pyo3(
+        signature = (water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None, dt = None, mass = None),
+        text_signature = "($self, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None, dt=None, mass=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn compute(
         &mut self,
@@ -446,13 +449,13 @@ impl Solver {
         linear_velocity: Option<&Bound<'_, PyAny>>,
         angular_velocity: Option<&Bound<'_, PyAny>>,
         center_of_mass: Option<&Bound<'_, PyAny>>,
-        time: f64,
+        time: Seconds,
         params: Option<&Bound<'_, PyAny>>,
         dt: Option<f64>,
         mass: Option<f64>,
     ) -> PyResult<Forces> {
         let water = water_of(water)?;
-        let m = motion(&self.hull, water, linear_velocity, angular_velocity, center_of_mass, time, params, dt, mass)?;
+        let m = motion(&self.hull, water, linear_velocity, angular_velocity, center_of_mass, time.0, params, dt, mass)?;
         let pose = Isometry3::from_parts(
             Translation3::from(vec3(position, "position")?),
             crate::arrays::rotation(rotation, "rotation")?,
@@ -465,7 +468,10 @@ impl Solver {
     /// The forces at many poses without a Python loop: `positions` `(N, 3)`, `rotations`
     /// `(N, 4)` quaternions or `(N, 3, 3)` matrices, optional `(N, 3)` velocities. Returns
     /// `(force, torque)`, each `(N, 3)`. No slamming (the poses are independent).
-    #[pyo3(signature = (water, positions, rotations, *, linear_velocities = None, angular_velocities = None, center_of_mass = None, time = 0.0, params = None))]
+    #[pyo3(
+        signature = (water, positions, rotations, *, linear_velocities = None, angular_velocities = None, center_of_mass = None, time = Seconds(0.0), params = None),
+        text_signature = "($self, water, positions, rotations, *, linear_velocities=None, angular_velocities=None, center_of_mass=None, time=0.0, params=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn compute_batch<'py>(
         &mut self,
@@ -476,11 +482,11 @@ impl Solver {
         linear_velocities: Option<&Bound<'py, PyAny>>,
         angular_velocities: Option<&Bound<'py, PyAny>>,
         center_of_mass: Option<&Bound<'py, PyAny>>,
-        time: f64,
+        time: Seconds,
         params: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<ArrayPair<'py>> {
         let water = water_of(water)?;
-        let m = motion(&self.hull, water, None, None, center_of_mass, time, params, None, None)?;
+        let m = motion(&self.hull, water, None, None, center_of_mass, time.0, params, None, None)?;
         let positions = vectors(positions, "positions", None)?;
         let n = positions.len();
         let rotations = crate::arrays::rotations(rotations, "rotations", n)?;
@@ -527,21 +533,32 @@ impl Solver {
 /// the hull's centroid). Hydrodynamic forces follow `params` (default `Params()`) and the
 /// velocities; slamming needs `dt` and acts only in a `Solver` across calls.
 #[pyfunction]
-#[pyo3(signature = (hull, water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = 0.0, params = None))]
+#[pyo3(
+    signature = (hull, water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None),
+    text_signature = "(hull, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None)"
+)]
 #[allow(clippy::too_many_arguments)]
 pub fn compute(
     py: Python<'_>,
-    hull: PyRef<'_, PyHull>,
+    hull: &Bound<'_, PyAny>,
     water: &Bound<'_, PyAny>,
     position: &Bound<'_, PyAny>,
     rotation: &Bound<'_, PyAny>,
     linear_velocity: Option<&Bound<'_, PyAny>>,
     angular_velocity: Option<&Bound<'_, PyAny>>,
     center_of_mass: Option<&Bound<'_, PyAny>>,
-    time: f64,
+    time: Seconds,
     params: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Forces> {
-    let mut solver = Solver::py_new(hull);
+    let hull = hull.cast::<PyHull>().map_err(|_| {
+        if water.is_instance_of::<PyHull>() {
+            argument("compute: the hull and the water are swapped; the hull comes first: hull.compute(hull, water, position, rotation)")
+        } else {
+            let kind = hull.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+            argument(format!("hull: expected hull.Hull, got {kind}"))
+        }
+    })?;
+    let mut solver = Solver::py_new(hull.borrow());
     solver.compute(
         py,
         water,

@@ -298,6 +298,11 @@ impl World {
         compress: bool,
     ) -> PyResult<RunResult> {
         let seconds = scalar(seconds, "seconds")?;
+        if seconds <= 0.0 {
+            return Err(argument(format!(
+                "run: seconds must be positive, got {seconds} (World.step(n) for whole steps)"
+            )));
+        }
         let steps = (seconds / self.world.integration_parameters.dt as f64).round().max(0.0);
         // The time series are kept in memory: refuse a run whose arrays could not be allocated
         // rather than fail inside the allocator.

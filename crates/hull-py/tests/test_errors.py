@@ -140,3 +140,59 @@ def test_water_constructor_fuzz(amplitude: float, wavelength: float, level: floa
             continue
         assert np.isfinite(h)
 
+
+
+# Issue 18's misuse traps: each error names the argument and the fix.
+
+
+def test_a_mesh_object_in_place_of_the_arrays_points_to_from_trimesh() -> None:
+    import trimesh
+
+    with pytest.raises(hull.ArgumentError, match=r"Hull\.from_trimesh"):
+        hull.Hull(trimesh.creation.box())  # type: ignore[call-arg]
+    with pytest.raises(hull.ArgumentError, match="vertices .* and triangles"):
+        hull.Hull(np.zeros((3, 3)))  # type: ignore[call-arg]
+
+
+def test_swapped_hull_and_water_are_named(box_hull: hull.Hull) -> None:
+    with pytest.raises(hull.ArgumentError, match="swapped"):
+        hull.compute(hull.FlatWater(), box_hull, (0, 0, 0), (0, 0, 0, 1))  # type: ignore[arg-type]
+    with pytest.raises(hull.ArgumentError, match="hull: expected hull.Hull, got str"):
+        hull.compute("boat", hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1))  # type: ignore[arg-type]
+
+
+def test_a_time_that_is_not_a_number_is_named(box_hull: hull.Hull) -> None:
+    solver = hull.Solver(box_hull)
+    for call in (
+        lambda: hull.compute(box_hull, hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1), time="3"),  # type: ignore[arg-type]
+        lambda: solver.compute(hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1), time="3"),  # type: ignore[arg-type]
+        lambda: solver.compute_batch(hull.FlatWater(), np.zeros((2, 3)), np.tile([0, 0, 0, 1.0], (2, 1)), time="3"),  # type: ignore[arg-type]
+    ):
+        with pytest.raises(hull.ArgumentError, match="time: expected a real number of seconds, got str '3'"):
+            call()
+    with pytest.raises(hull.ArgumentError, match="time: expected a finite number"):
+        solver.compute(hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1), time=float("nan"))
+    # numpy scalars and ints are times.
+    f = solver.compute(hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1), time=np.float32(2.0))
+    assert np.all(np.isfinite(f.force))
+    solver.compute(hull.FlatWater(), (0, 0, 0), (0, 0, 0, 1), time=3)
+
+
+def test_a_run_of_no_time_is_refused(box_hull: hull.Hull) -> None:
+    world = hull.World()
+    world.add_body(box_hull, 500.0)
+    for seconds in (0.0, -1.0):
+        with pytest.raises(hull.ArgumentError, match="run: seconds must be positive"):
+            world.run(seconds)
+
+
+def test_plotting_without_matplotlib_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    # A None entry makes `import matplotlib.pyplot` raise ImportError.
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
+    curve = hull.GZCurve(heel=np.array([0.0, 10.0]), gz=np.array([0.0, 0.1]))
+    with pytest.raises(hull.MissingExtraError, match=r'pip install "\./crates/hull-py\[plot\]"') as caught:
+        curve.plot()
+    assert isinstance(caught.value, ImportError) and caught.value.name == "matplotlib"

@@ -60,6 +60,7 @@ __all__ = [
     "HullError",
     "Hydrostatics",
     "MeshError",
+    "MissingExtraError",
     "Params",
     "RecordError",
     "RunResult",
@@ -83,6 +84,11 @@ Water = Union[FlatWater, AiryWaves, GerstnerWaves, Sea, HeightField]
 Vec3 = Union[Sequence[float], npt.NDArray[np.floating[Any]]]
 
 _HYDROSTATICS = Params.hydrostatics_only()
+
+
+class MissingExtraError(ImportError):
+    """An optional dependency of the call is not installed; the message gives the ``pip``
+    line of the extra that brings it (``plot``: matplotlib)."""
 
 
 def _quaternion(axis: npt.NDArray[np.float64], angle: float) -> npt.NDArray[np.float64]:
@@ -727,7 +733,10 @@ def _pyplot() -> Any:
     try:
         import matplotlib.pyplot as plt
     except ImportError:
-        raise ArgumentError("plotting needs matplotlib: pip install 'hull[plot]'") from None
+        raise MissingExtraError(
+            'plotting needs matplotlib: pip install "./crates/hull-py[plot]" (or pip install matplotlib)',
+            name="matplotlib",
+        ) from None
     return plt
 
 

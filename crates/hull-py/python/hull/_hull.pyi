@@ -57,7 +57,9 @@ class Hull:
     """A hull: ``(n, 3)`` vertices (m, body frame, Y up) and ``(m, 3)`` counter-clockwise triangles.
 
     Validated once: indices in range, finite coordinates, at least one triangle
-    (``MeshError`` names the offender). float64 and float32 arrays are read in place.
+    (``MeshError`` names the offender). float64 and float32 arrays are read in place. A mesh
+    object in place of the arrays is an ``ArgumentError`` that points to
+    :meth:`Hull.from_trimesh`.
     """
 
     def __new__(cls, vertices: _ArrayLike, triangles: _ArrayLike) -> "Hull": ...
@@ -551,7 +553,8 @@ class World:
         record_water: bool = True,
         compress: bool = True,
     ) -> RunResult:
-        """Runs for ``seconds``; returns every body's time series. ``record``: an MCAP file
+        """Runs for ``seconds`` (> 0; ``step(n)`` for whole steps); returns every body's time
+        series. ``record``: an MCAP file
         for Foxglove, written every ``record_every``-th step (water patch unless
         ``record_water`` is false, zstd unless ``compress`` is false), finished even when the
         run stops on an error."""
