@@ -645,6 +645,17 @@ impl Body {
         max_force: f64,
     ) -> PyResult<usize> {
         let (p, d, f) = (vec3(position, "position")?, vec3(direction, "direction")?, scalar(max_force, "max_force")?);
+        // The rapier adapter would push nothing along a zero direction (or one that is zero,
+        // subnormal or infinite in its f32): say so instead.
+        if !d.cast::<f32>().norm().is_normal() {
+            return Err(argument(format!(
+                "direction: expected a non-zero vector (body frame), got {:?}",
+                [d.x, d.y, d.z]
+            )));
+        }
+        if f < 0.0 {
+            return Err(argument(format!("max_force: expected the thrust at full throttle, N ≥ 0, got {f}")));
+        }
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
             fb.thrusters.push(Thruster::new(Point3::from(p.cast()), d.cast(), f as f32));
@@ -652,9 +663,13 @@ impl Body {
         })
     }
 
-    /// Sets thruster `index`'s throttle in `[−1, 1]`.
+    /// Sets thruster `index`'s throttle in `[−1, 1]` (full astern to full ahead); outside it
+    /// is an error, not a clamp.
     fn set_throttle(&self, py: Python<'_>, index: NonNegative, throttle: f64) -> PyResult<()> {
         let t = scalar(throttle, "throttle")?;
+        if !(-1.0..=1.0).contains(&t) {
+            return Err(argument(format!("throttle: expected -1 (full astern) to 1 (full ahead), got {t}")));
+        }
         let index = index.to_usize("index")?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
@@ -687,9 +702,15 @@ impl Body {
         })
     }
 
-    /// Sets rudder `index`'s angle, rad, about the body's +Y axis.
+    /// Sets rudder `index`'s angle, rad, about the body's +Y axis, within ±π/2 (beyond, the
+    /// rudder would face backwards: an error, and most often an angle given in degrees).
     fn set_rudder_angle(&self, py: Python<'_>, index: NonNegative, angle: f64) -> PyResult<()> {
         let a = scalar(angle, "angle")?;
+        if a.abs() > std::f64::consts::FRAC_PI_2 {
+            return Err(argument(format!(
+                "angle: expected a rudder angle in radians within ±π/2, got {a} (degrees? use math.radians)"
+            )));
+        }
         let index = index.to_usize("index")?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");

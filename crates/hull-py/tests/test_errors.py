@@ -3,6 +3,8 @@ names the problem; hypothesis fuzzes the constructors."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -196,3 +198,23 @@ def test_plotting_without_matplotlib_says_how_to_install_it(monkeypatch: pytest.
     with pytest.raises(hull.MissingExtraError, match=r'pip install "\./crates/hull-py\[plot\]"') as caught:
         curve.plot()
     assert isinstance(caught.value, ImportError) and caught.value.name == "matplotlib"
+
+
+def test_controls_out_of_range_are_errors_not_clamps(box_hull: hull.Hull) -> None:
+    world = hull.World()
+    body = world.add_body(box_hull, 500.0)
+    with pytest.raises(hull.ArgumentError, match="direction: expected a non-zero vector"):
+        body.add_thruster((0, 0, 0), (0, 0, 0), 1000.0)
+    with pytest.raises(hull.ArgumentError, match="max_force"):
+        body.add_thruster((0, 0, 0), (1, 0, 0), -5.0)
+    k = body.add_thruster((0, 0, 0), (1, 0, 0), 1000.0)
+    for throttle in (1.0001, -1.5, 2.0):
+        with pytest.raises(hull.ArgumentError, match="throttle: expected -1"):
+            body.set_throttle(k, throttle)
+    body.set_throttle(k, -1.0)
+    body.set_throttle(k, 1.0)
+    r = body.add_rudder((-0.9, -0.3, 0.0), 0.1)
+    with pytest.raises(hull.ArgumentError, match="radians .*degrees"):
+        body.set_rudder_angle(r, 30.0)
+    body.set_rudder_angle(r, math.radians(30.0))
+    body.set_rudder_angle(r, -math.pi / 2)

@@ -486,11 +486,15 @@ class Body:
     def forces(self) -> Forces:
         """The forces of the last step (water and propulsion)."""
     def add_thruster(self, position: _ArrayLike, direction: _ArrayLike, max_force: float) -> int:
-        """An engine acting only under water; returns its index."""
-    def set_throttle(self, index: int, throttle: float) -> None: ...
+        """An engine at ``position`` pushing along ``direction`` (body frame, non-zero) with up
+        to ``max_force`` N (≥ 0), acting only under water; returns its index."""
+    def set_throttle(self, index: int, throttle: float) -> None:
+        """Throttle in ``[-1, 1]`` (full astern to full ahead); outside it is an ``ArgumentError``."""
     def add_rudder(self, position: _ArrayLike, area: float, *, aspect_ratio: float = 1.5, stall_angle: float = 0.35) -> int:
         """A rudder of ``area`` m^2; returns its index."""
-    def set_rudder_angle(self, index: int, angle: float) -> None: ...
+    def set_rudder_angle(self, index: int, angle: float) -> None:
+        """Rudder angle, rad, about the body's +Y axis, within ±π/2 (``ArgumentError`` beyond:
+        most often an angle in degrees)."""
 
 @final
 class RunResult:
