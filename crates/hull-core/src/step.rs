@@ -336,7 +336,8 @@ fn sum<T: Real, W: WaterSurface<T> + ?Sized, Q: WaterSurface<T> + ?Sized, S: Pie
             (Some(u), _) => WaterVelocity::Uniform(to_body * u),
             (None, HeightSource::PerVertex { heights: per_vertex, .. }) if velocity_per_vertex => {
                 let velocities = &mut water_velocities[..n];
-                let query_frame = QueryFrame { points_ws: &points_ws[..n], water: query, time, to_body: &to_body };
+                let query_frame =
+                    QueryFrame { points_ws: &points_ws[..n], water: query, time, rotation: &frame.pass.rotation };
                 water_velocities_of_wet_triangles(hull.triangles(), per_vertex, &query_frame, pending, velocities)?;
                 WaterVelocity::PerVertex(velocities)
             }
@@ -519,12 +520,12 @@ fn hull_damping<T: Real>(
 }
 
 /// Where the velocity pass asks the water: the vertices' world points, the water (or its
-/// grid), the time, and the rotation to the body frame `Rᵀ`.
+/// grid), the time, and the body's rotation `R` (velocities go to the body frame by `Rᵀ`).
 struct QueryFrame<'q, T: Real, W: ?Sized> {
     points_ws: &'q [Point3<T>],
     water: &'q W,
     time: T,
-    to_body: &'q Matrix3<T>,
+    rotation: &'q Matrix3<T>,
 }
 
 /// The water's velocity (body frame) at the `pending` vertices of the height pass
@@ -602,13 +603,13 @@ fn velocities_of_group<T: Real, W: WaterSurface<T> + ?Sized>(
     let y = group.map(|v| points[v].y);
     let z = group.map(|v| points[v].z);
     let heights = group.map(|v| velocities[v].x);
-    let mut out = [Vector3::zeros(); QUERY_LANES];
+    let (mut out, mut body) = ([Vector3::zeros(); QUERY_LANES], [Vector3::zeros(); QUERY_LANES]);
     query.water.velocity_lanes(&x, &y, &z, &heights, query.time, &mut out);
-    for (&vertex, u) in group[..count].iter().zip(&out) {
-        if !u.iter().all(|c| c.is_finite()) {
-            return Err(StepError::NonFiniteWaterVelocity { vertex });
-        }
-        velocities[vertex] = query.to_body * *u;
+    if let Some(l) = to_body_lanes(query.rotation, &out, &mut body[..count]) {
+        return Err(StepError::NonFiniteWaterVelocity { vertex: group[l] });
+    }
+    for (&vertex, u) in group[..count].iter().zip(&body) {
+        velocities[vertex] = *u;
     }
     Ok(())
 }

@@ -523,11 +523,14 @@ fn hermite_with<T: Real>([h00, h01, h10, h11]: &[T; 4], spacing: T, p0: T, s0: T
     *h00 * p0 + *h01 * p1 - spacing * (*h10 * s0 + *h11 * s1)
 }
 
-/// Quantity `q` of eight lanes' runs (its value at `q`, its slope at `q + 1`, the lower
-/// level `P` after), by [`hermite_with`] with each lane's basis.
+/// Values per level of a grid holding both the linear pressure and the velocity.
+const BOTH_PLANES: usize = PRESSURE_PLANES + VELOCITY_PLANES;
+
+/// Quantity `q` of eight lanes' runs over two levels (its value at `q`, its slope at `q + 1`,
+/// the lower level [`BOTH_PLANES`] after), by [`hermite_with`] with each lane's basis.
 #[inline(always)]
-fn profile_lanes<T: Real, const P: usize, const R: usize>(
-    runs: &[[T; R]; QUERY_LANES],
+fn profile_lanes<T: Real>(
+    runs: &[[T; 2 * BOTH_PLANES]; QUERY_LANES],
     basis: &[[T; 4]; QUERY_LANES],
     spacing: T,
     q: usize,
@@ -535,6 +538,7 @@ fn profile_lanes<T: Real, const P: usize, const R: usize>(
     let mut out = [T::zero(); QUERY_LANES];
     for l in 0..QUERY_LANES {
         let r = &runs[l];
+        const P: usize = BOTH_PLANES;
         out[l] = hermite_with(&basis[l], spacing, r[q], r[q + 1], r[P + q], r[P + q + 1]);
     }
     out
@@ -681,14 +685,14 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (upper, lower)
     }
 
-    /// [`WaterSurface::pressure_head_and_velocity_lanes`] with `P` values per level (`P =`
-    /// `per_level`, the pressure's at `pressure` and the velocity's at `velocity`) and runs of
-    /// `R = 2P`: each lane's two levels whole from one run over its
-    /// cell's nodes, then the Hermite basis once per lane for every quantity. A group with
-    /// no lane under water reads the top level alone: at `t = 0` the Hermite gives the level's
-    /// values, so this is the general path's answer without its second level.
+    /// [`WaterSurface::pressure_head_and_velocity_lanes`] of a grid holding both (the
+    /// pressure's values at `pressure` in each level, the velocity's at `velocity`): each
+    /// lane's two levels whole from one run over its cell's nodes, then the Hermite basis once
+    /// per lane for every quantity. A group with no lane under water reads the top level
+    /// alone: at `t = 0` the Hermite gives the level's values, so this is the general path's
+    /// answer without its second level.
     #[inline(always)]
-    fn heads_and_velocities<const P: usize, const R: usize>(
+    fn heads_and_velocities(
         &self,
         x: &[T; QUERY_LANES],
         y: &[T; QUERY_LANES],
@@ -719,15 +723,15 @@ impl<'d, T: Real> SampledWaves<'d, T> {
             zeta[l] = stretched_depth(heads[l], eta[l], self.depth);
         }
         let (m, t) = self.levels_lanes(&zeta);
-        let mut runs = [[T::zero(); R]; QUERY_LANES];
+        let mut runs = [[T::zero(); 2 * BOTH_PLANES]; QUERY_LANES];
         for (l, run) in runs.iter_mut().enumerate() {
-            *run = self.run::<R>(&self.corners(first[l]), self.level_offset(m[l]), &weights_of(l));
+            *run = self.run::<{ 2 * BOTH_PLANES }>(&self.corners(first[l]), self.level_offset(m[l]), &weights_of(l));
         }
         let mut basis = [[T::zero(); 4]; QUERY_LANES];
         for l in 0..QUERY_LANES {
             basis[l] = hermite_basis(t[l]);
         }
-        let profile = |q: usize| profile_lanes::<T, P, R>(&runs, &basis, self.level_spacing, q);
+        let profile = |q: usize| profile_lanes(&runs, &basis, self.level_spacing, q);
         let (ux, uz, uy) = (profile(velocity), profile(velocity + 2), profile(velocity + 4));
         for l in 0..QUERY_LANES {
             velocities[l] = Vector3::new(ux[l], uy[l], uz[l]) + self.current;
@@ -886,14 +890,8 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
             self.pressure_head_lanes(x, y, z, time, heads)?;
             return Ok(false);
         };
-        self.heads_and_velocities::<{ PRESSURE_PLANES + VELOCITY_PLANES }, 16>(
-            x,
-            y,
-            z,
-            [pressure, velocity],
-            heads,
-            velocities,
-        );
+        debug_assert_eq!(self.per_level, BOTH_PLANES);
+        self.heads_and_velocities(x, y, z, [pressure, velocity], heads, velocities);
         Ok(true)
     }
 

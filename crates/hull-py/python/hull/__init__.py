@@ -142,6 +142,15 @@ def _weight(mass: float, gravity: float) -> float:
     return weight
 
 
+def _afloat(hull: Hull, mass: float, water: Water) -> tuple[float, float]:
+    """``(m g, ρ g)`` for the solvers, refused when the hull fully submerged cannot carry the
+    mass."""
+    weight, rho_g = _weight(mass, water.gravity), water.density * water.gravity
+    if rho_g * hull.volume < weight:
+        raise ArgumentError(f"mass: {mass} kg sinks this hull (fully submerged it displaces less)")
+    return weight, rho_g
+
+
 def _positive(value: Any, name: str) -> float:
     try:
         x = float(value)
@@ -352,22 +361,22 @@ def equilibrium(
     max_iterations = _count(max_iterations, "max_iterations", 1, 10_000)
     com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     water = FlatWater() if water is None else water
-    weight = _weight(mass, water.gravity)
-    rho_g = water.density * water.gravity
-    if rho_g * hull.volume < weight:
-        raise ArgumentError(f"mass: {mass} kg sinks this hull (fully submerged it displaces less)")
+    weight, rho_g = _afloat(hull, mass, water)
     poses = _Poses(hull, water, com)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
     scale = np.array([weight, weight * size, weight * size])
 
+    def scaled(f: Forces) -> npt.NDArray[np.float64]:
+        return np.array([f.force[1] - weight, f.torque[0], f.torque[2]]) / scale
+
     def residual(x: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], Forces]:
         f = poses.at(*_pose(x[0], x[1], x[2], com))
-        return np.array([f.force[1] - weight, f.torque[0], f.torque[2]]) / scale, f
+        return scaled(f), f
 
     x = np.array([0.0, math.radians(heel), math.radians(trim)])
     # The height first, at the starting heel and trim, to a loose tolerance.
     x[0], f = _float_height(lambda y: poses.at(*_pose(y, x[1], x[2], com)), weight, rho_g, 0.0, 0.25 * size, 1e-3)
-    r = np.array([f.force[1] - weight, f.torque[0], f.torque[2]]) / scale
+    r = scaled(f)
     converged = False
     for _ in range(max_iterations):
         if np.max(np.abs(r)) < tolerance:
@@ -649,10 +658,7 @@ def gz_curve(
     if not np.all(np.isfinite(angles)):
         raise ArgumentError("heel_degrees: NaN or infinite angle")
     water = FlatWater() if water is None else water
-    weight = _weight(mass, water.gravity)
-    rho_g = water.density * water.gravity
-    if rho_g * hull.volume < weight:
-        raise ArgumentError(f"mass: {mass} kg sinks this hull")
+    weight, rho_g = _afloat(hull, mass, water)
     poses = _Poses(hull, water, com)
     size = float(np.linalg.norm(hull.bounds[1] - hull.bounds[0]))
     gz = np.empty_like(angles)
