@@ -477,3 +477,90 @@ fn every_force_is_the_same_with_and_without_pieces() {
         &WithCurrent::new(GerstnerWaves::new(waves(), 0.0, 0.7).unwrap(), Vector3::new(0.5, 0.0, 0.0)),
     );
 }
+
+/// Pieces set apart with `Scratch::swap_pieces` stay those of their step while the scratch
+/// computes others, and read as a fresh scratch's of that step; the scratch holds none after
+/// the swap, and storage made for a smaller hull is refused at the next step, not overrun.
+#[test]
+fn pieces_set_apart_outlive_later_steps() {
+    use hull_core::KeptPieces;
+    let owned = shapes::wigley(10.0, 1.2, 0.6, 0.5, 30, 8).unwrap();
+    let hull = owned.as_hull();
+    let water = AiryWaves::new(waves(), 0.0, None).unwrap();
+    let pose = |heel: f64, y: f64| {
+        let rotation = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), heel);
+        BodyPose::new(Isometry3::from_parts(Translation3::new(0.0, y, 0.0), rotation), owned.properties().centroid)
+    };
+    let (first, second) = (pose(0.3, -0.1), pose(-0.5, 0.2));
+    let mut scratch = Scratch::new(&hull);
+    let mut kept = KeptPieces::new(&hull);
+    scratch.compute_with_pieces(&hull, &StepInput::new(first, &water).time(0.7)).unwrap();
+    let counts = scratch.piece_counts();
+    scratch.swap_pieces(&mut kept);
+    assert_eq!(scratch.piece_counts().submerged() + scratch.waterline().len(), 0);
+    assert_eq!(scratch.submerged(&hull).unwrap().into_iter().count(), 0);
+    scratch.compute_with_pieces(&hull, &StepInput::new(second, &water).time(0.7)).unwrap();
+    assert_ne!(scratch.waterline(), kept.waterline());
+    let mut fresh = Scratch::new(&hull);
+    fresh.compute_with_pieces(&hull, &StepInput::new(first, &water).time(0.7)).unwrap();
+    assert_eq!(kept.counts(), counts);
+    assert!(counts.whole > 0 && counts.cut > 0, "{counts:?}");
+    assert_eq!(kept.submerged(&hull).unwrap(), fresh.submerged(&hull).unwrap());
+    assert_eq!(kept.waterline(), fresh.waterline());
+    let other = shapes::wigley(10.0, 1.2, 0.6, 0.5, 10, 4).unwrap();
+    assert_eq!(kept.submerged(&other.as_hull()).unwrap_err(), StepError::PiecesOfAnotherHull);
+    let mut small = KeptPieces::new(&other.as_hull());
+    scratch.swap_pieces(&mut small);
+    let e = scratch.compute_with_pieces(&hull, &StepInput::new(first, &water)).unwrap_err();
+    assert!(matches!(e, StepError::BufferTooSmall { buffer: BufferKind::PieceBlocks, .. }), "{e:?}");
+}
+
+/// `Submerged::displacement`, summed a block at a time in the body frame, is
+/// `Displacement::from_submerged` of the same pieces read one by one, to rounding: several
+/// hulls, random poses (centres of mass off the centroid), still water (the heights' plane)
+/// and waves (heights per corner), f64 and f32; with nothing under water it is zero.
+#[test]
+fn block_displacement_is_the_pieces_displacement() {
+    let mut rng = Rng(0xd15b);
+    let airy = AiryWaves::new(waves(), 0.0, None).unwrap();
+    let flat = FlatWater::new(0.0);
+    let (mut worst, mut worst32) = (0.0f64, 0.0f64);
+    for (name, hull) in hulls() {
+        let props = *hull.properties();
+        let size = (props.bounds_max - props.bounds_min).norm();
+        let single =
+            OwnedHull::new(hull.vertices().iter().map(|p| p.cast::<f32>()).collect(), hull.triangles().to_vec())
+                .unwrap();
+        let (mut scratch, mut scratch32) = (Scratch::new(&hull.as_hull()), Scratch::new(&single.as_hull()));
+        for i in 0..40 {
+            let pose = near_surface(&mut rng, &props, 0.0);
+            let waters: [&dyn WaterSurface<f64>; 2] = [&flat, &airy];
+            for water in waters {
+                scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(pose, water).time(1.3)).unwrap();
+                let pieces = scratch.submerged(&hull.as_hull()).unwrap();
+                let (fast, slow) = (pieces.displacement(), Displacement::from_submerged(pieces));
+                let scale = props.volume.abs().max(1e-300);
+                let e = ((fast.volume - slow.volume).abs() / scale)
+                    .max((fast.center - slow.center).norm() * slow.volume.abs() / (scale * size));
+                assert!(e < 1e-12, "{name} pose {i}: {fast:?} vs {slow:?}");
+                worst = worst.max(e);
+            }
+            let pose32 = BodyPose::new(pose.position.cast::<f32>(), pose.center_of_mass.cast::<f32>());
+            let flat32 = FlatWater::new(0.0f32);
+            scratch32.compute_with_pieces(&single.as_hull(), &StepInput::new(pose32, &flat32)).unwrap();
+            let pieces = scratch32.submerged(&single.as_hull()).unwrap();
+            let (fast, slow) = (pieces.displacement(), Displacement::from_submerged(pieces));
+            let scale = props.volume.abs() as f32;
+            let e = ((fast.volume - slow.volume).abs() / scale)
+                .max((fast.center - slow.center).norm() * slow.volume.abs() / (scale * size as f32));
+            assert!(e < 1e-4, "{name} f32 pose {i}: {fast:?} vs {slow:?}");
+            worst32 = worst32.max(f64::from(e));
+        }
+        // Out of the water: nothing, not a NaN.
+        let above = BodyPose::new(Isometry3::translation(0.0, 10.0 * size, 0.0), props.centroid);
+        scratch.compute_with_pieces(&hull.as_hull(), &StepInput::new(above, &flat)).unwrap();
+        let none = scratch.submerged(&hull.as_hull()).unwrap().displacement();
+        assert_eq!((none.volume, none.center), (0.0, Vector3::zeros()));
+    }
+    assert!(worst > 0.0 || worst32 > 0.0, "the two sums agree bit for bit everywhere: is one reading the other?");
+}

@@ -206,22 +206,51 @@ impl<T: Real> Displacement<T> {
         I: IntoIterator,
         I::Item: Borrow<SubmergedTriangle<T>>,
     {
-        let mut six_volume = T::zero();
-        let mut moment = Vector3::zeros(); // 24 V · centre, with the sign folded in below
-        let half = T::lit(0.5);
-        for piece in pieces {
-            let piece = piece.borrow();
-            let c_y = piece.doubled_area_vector().y;
-            let [d1, d2, d3] = piece.depths;
-            let sum_d = d1 + d2 + d3;
-            let m = pressure_moment_arm(piece);
-            let sum_sq = sum_d * sum_d + d1 * d1 + d2 * d2 + d3 * d3;
-            six_volume -= c_y * sum_d;
-            moment -= Vector3::new(m.x, m.y + sum_sq * half, m.z) * c_y;
-        }
-        let volume = six_volume / T::lit(6.0);
+        let mut sums = DisplacementSums::default();
+        // `for_each`, not a `for` loop: a step's `Submerged` turns its blocks to the world a
+        // block at a time in `fold`, several times faster than piece by piece in `next`.
+        pieces.into_iter().for_each(|piece| sums.add(piece.borrow()));
+        sums.finish()
+    }
+}
+
+/// The sums of [`Displacement::from_submerged`], with the sign folded in at the end: per
+/// piece of doubled area vector `c`, `6 V = −Σ c_y Σd` and `24 V B = −Σ c_y (M + ŷ q/2)`,
+/// `M` the [`pressure_moment_arm`] and `q = (Σd)² + Σ dᵢ²`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DisplacementSums<T: nalgebra::Scalar> {
+    /// `Σ c_y Σd`, m⁴.
+    pub(crate) depth: T,
+    /// `Σ c_y M`, m⁵.
+    pub(crate) moment: Vector3<T>,
+    /// `Σ c_y q`, m⁵.
+    pub(crate) squares: T,
+}
+
+impl<T: Real> Default for DisplacementSums<T> {
+    fn default() -> Self {
+        Self { depth: T::zero(), moment: Vector3::zeros(), squares: T::zero() }
+    }
+}
+
+impl<T: Real> DisplacementSums<T> {
+    /// Adds one piece.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, piece: &SubmergedTriangle<T>) {
+        let c_y = piece.doubled_area_vector().y;
+        let [d1, d2, d3] = piece.depths;
+        let sum_d = d1 + d2 + d3;
+        self.depth += c_y * sum_d;
+        self.moment += pressure_moment_arm(piece) * c_y;
+        self.squares += c_y * (sum_d * sum_d + d1 * d1 + d2 * d2 + d3 * d3);
+    }
+
+    /// The volume and its centre.
+    pub(crate) fn finish(self) -> Displacement<T> {
+        let volume = -self.depth / T::lit(6.0);
+        let moment = -(self.moment + Vector3::new(T::zero(), self.squares * T::lit(0.5), T::zero()));
         let center = if volume != T::zero() { moment / (T::lit(24.0) * volume) } else { Vector3::zeros() };
-        Self { volume, center }
+        Displacement { volume, center }
     }
 }
 

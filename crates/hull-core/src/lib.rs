@@ -84,9 +84,9 @@ pub use hydrodynamics::{BodyMotion, HydrodynamicParams};
 pub use hydrostatics::{Displacement, Fluid};
 pub use pieces::{PieceBuffers, PieceSink, Submerged};
 pub use real::Real;
-#[cfg(feature = "alloc")]
-pub use step::Scratch;
 pub use step::{BodyPose, StepBuffers, StepInput, WaterForces, compute};
+#[cfg(feature = "alloc")]
+pub use step::{KeptPieces, Scratch};
 pub use water::WaterSurface;
 
 /// Re-export of the `nalgebra` version this crate's math types come from.

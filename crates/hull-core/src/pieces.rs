@@ -30,6 +30,7 @@ use crate::blocks::TriangleBlock;
 use crate::clip::{SubmergedTriangle, WaterlineSegment, check_len};
 use crate::error::{BufferKind, StepError};
 use crate::hull::Hull;
+use crate::hydrostatics::{Displacement, DisplacementSums};
 use crate::lanes::LANES;
 
 /// The body frame of a step, as the pieces need it: the rotation `R` (body → world) and
@@ -274,6 +275,31 @@ impl<T: Real> PieceBlock<T> {
         self.mask.iter().filter(|&&m| m != T::zero()).count()
     }
 
+    /// Every lane's corner depths, m, from the block's `corners` (relative to `O`, body frame).
+    #[inline(always)]
+    fn depths(&self, corners: &[[T; LANES]; 9]) -> [[T; LANES]; 3] {
+        let mut depths = [[T::zero(); LANES]; 3];
+        match self.plane {
+            // The pass's own formula for the plane (`h₀ + k_x x + k_y y + k_z z`).
+            Some([kx, ky, kz, h0]) => {
+                for (corner, d) in depths.iter_mut().enumerate() {
+                    let [x, y, z] = [&corners[3 * corner], &corners[3 * corner + 1], &corners[3 * corner + 2]];
+                    for l in 0..LANES {
+                        d[l] = -(h0 + kx * x[l] + ky * y[l] + kz * z[l]);
+                    }
+                }
+            }
+            None => {
+                for (d, h) in depths.iter_mut().zip(&self.heights) {
+                    for l in 0..LANES {
+                        d[l] = -h[l];
+                    }
+                }
+            }
+        }
+        depths
+    }
+
     /// Every lane's triangle (those that hold none too), from the block's `corners` and
     /// `sources`, turned to the world by `frame`: eight at a time, as vector code.
     #[inline]
@@ -299,25 +325,7 @@ impl<T: Real> PieceBlock<T> {
                 }
             }
         }
-        let mut depths = [[zero; LANES]; 3];
-        match self.plane {
-            // The pass's own formula for the plane (`h₀ + k_x x + k_y y + k_z z`).
-            Some([kx, ky, kz, h0]) => {
-                for (corner, d) in depths.iter_mut().enumerate() {
-                    let [x, y, z] = [&corners[3 * corner], &corners[3 * corner + 1], &corners[3 * corner + 2]];
-                    for l in 0..LANES {
-                        d[l] = -(h0 + kx * x[l] + ky * y[l] + kz * z[l]);
-                    }
-                }
-            }
-            None => {
-                for (d, h) in depths.iter_mut().zip(&self.heights) {
-                    for l in 0..LANES {
-                        d[l] = -h[l];
-                    }
-                }
-            }
-        }
+        let depths = self.depths(corners);
         core::array::from_fn(|l| {
             let corner = |i: usize| Vector3::new(world[3 * i][l], world[3 * i + 1][l], world[3 * i + 2][l]);
             SubmergedTriangle {
@@ -503,6 +511,50 @@ impl<'a, T: Real> Submerged<'a, T> {
     /// The triangles, world orientation, relative to the centre of mass.
     pub fn iter(&self) -> SubmergedIter<'a, T> {
         (*self).into_iter()
+    }
+
+    /// Their displaced volume and centre of buoyancy (relative to the centre of mass, world
+    /// orientation): [`Displacement::from_submerged`] of these pieces, equal to rounding,
+    /// with the triangles submerged whole summed in the body frame a block at a time instead
+    /// of being turned to the world one by one (several times faster).
+    ///
+    /// In the body frame, with `x_w = R (x + o)` (`o = O − G`) and `k = Rᵀ ŷ`, a piece's
+    /// `c_y = k · c` and `M_w = R (M + 4 Σd o)`, so the whole blocks add `R (Σ c_y M + 4 o
+    /// Σ c_y Σd)` to the moment.
+    pub fn displacement(&self) -> Displacement<T> {
+        let zero = T::zero();
+        let r = &self.frame.rotation;
+        let k = [r[(1, 0)], r[(1, 1)], r[(1, 2)]];
+        // Per lane, summed across blocks; folded at the end.
+        let (mut depth, mut squares) = ([zero; LANES], [zero; LANES]);
+        let mut moment = [[zero; LANES]; 3];
+        for kept in self.blocks {
+            let Some(block) = self.hull.get(kept.block as usize) else { break };
+            let d = kept.depths(&block.corners);
+            let (x, a) = (&block.corners, &block.area_vectors);
+            for l in 0..LANES {
+                let c_y = (k[0] * a[0][l] + k[1] * a[1][l] + k[2] * a[2][l]) * kept.mask[l];
+                let sum_d = d[0][l] + d[1][l] + d[2][l];
+                depth[l] += c_y * sum_d;
+                squares[l] += c_y * (sum_d * sum_d + d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l]);
+                for (axis, m) in moment.iter_mut().enumerate() {
+                    let arm = (x[axis][l] + x[3 + axis][l] + x[6 + axis][l]) * sum_d
+                        + x[axis][l] * d[0][l]
+                        + x[3 + axis][l] * d[1][l]
+                        + x[6 + axis][l] * d[2][l];
+                    m[l] += c_y * arm;
+                }
+            }
+        }
+        let sum = |v: &[T; LANES]| v.iter().fold(zero, |s, &x| s + x);
+        let depth = sum(&depth);
+        let body = Vector3::new(sum(&moment[0]), sum(&moment[1]), sum(&moment[2]));
+        let moment = r * (body + self.frame.offset * (T::lit(4.0) * depth));
+        let mut sums = DisplacementSums { depth, moment, squares: sum(&squares) };
+        for piece in self.cut {
+            sums.add(&self.frame.turn(piece));
+        }
+        sums.finish()
     }
 }
 

@@ -829,15 +829,81 @@ pub struct Scratch<T: nalgebra::Scalar> {
     points_ws: alloc::vec::Vec<Point3<T>>,
     heights: alloc::vec::Vec<T>,
     water_velocities: alloc::vec::Vec<Vector3<T>>,
+    previous_flux: alloc::vec::Vec<T>,
+    wave_grid: alloc::vec::Vec<T>,
+    pieces: KeptPieces<T>,
+}
+
+/// The submerged triangles and waterline of one step, in owned storage sized for one hull:
+/// a [`Scratch`]'s, or set apart from it by [`Scratch::swap_pieces`] to be read after later
+/// steps (a renderer's last frame, a result object read lazily).
+///
+/// Its triangles submerged whole are read from the hull's blocks, so reading needs that hull
+/// ([`KeptPieces::submerged`]). Moving the storage in and out costs nothing: the buffers
+/// are swapped, not copied.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Debug)]
+pub struct KeptPieces<T: nalgebra::Scalar> {
     blocks: alloc::vec::Vec<PieceBlock<T>>,
     cut: alloc::vec::Vec<SubmergedTriangle<T>>,
     waterline: alloc::vec::Vec<WaterlineSegment<T>>,
-    previous_flux: alloc::vec::Vec<T>,
-    wave_grid: alloc::vec::Vec<T>,
     counts: PieceCounts,
     frame: PieceFrame<T>,
     /// The address and length of the blocks of the hull the pieces were kept for.
     kept_for: (usize, usize),
+}
+
+#[cfg(feature = "alloc")]
+impl<T: Real> KeptPieces<T> {
+    /// Empty storage with room for any step of `hull` (allocated once, here:
+    /// [`Hull::block_count`] blocks, [`Hull::submerged_capacity`] cut triangles and
+    /// [`Hull::waterline_capacity`] segments).
+    pub fn new(hull: &Hull<'_, T>) -> Self {
+        Self {
+            blocks: alloc::vec![PieceBlock::empty(); hull.block_count()],
+            cut: alloc::vec![SubmergedTriangle::default(); hull.submerged_capacity()],
+            waterline: alloc::vec![WaterlineSegment::default(); hull.waterline_capacity()],
+            counts: PieceCounts::default(),
+            frame: PieceFrame::identity(),
+            kept_for: (0, 0),
+        }
+    }
+
+    /// Forgets the pieces (the storage stays).
+    pub fn clear(&mut self) {
+        self.counts = PieceCounts::default();
+    }
+
+    /// How many submerged triangles and waterline segments are kept.
+    pub fn counts(&self) -> PieceCounts {
+        let whole = self.blocks[..self.counts.blocks].iter().map(|b| b.len()).sum();
+        PieceCounts { whole, ..self.counts }
+    }
+
+    /// The submerged triangles: iterate for [`SubmergedTriangle`]s in the world orientation
+    /// relative to the centre of mass. `hull` is the hull of the step that kept them (the
+    /// triangles submerged whole are read from its blocks).
+    ///
+    /// Errors: [`StepError::PiecesOfAnotherHull`] when `hull` is not the one the pieces were
+    /// kept for (no pieces kept reads as none, whatever the hull). The check compares the
+    /// address and length of the hull's blocks: it catches another live hull, not a hull
+    /// dropped and another built in its place at the same address (read the pieces before
+    /// dropping the hull they came from).
+    pub fn submerged<'s>(&'s self, hull: &Hull<'s, T>) -> Result<Submerged<'s, T>, StepError> {
+        let (blocks, cut) = (&self.blocks[..self.counts.blocks], &self.cut[..self.counts.cut]);
+        if blocks.is_empty() {
+            return Ok(Submerged::new(&[], blocks, cut, self.frame));
+        }
+        match hull.lanes() {
+            Some(lanes) if identity(hull) == self.kept_for => Ok(Submerged::new(lanes, blocks, cut, self.frame)),
+            _ => Err(StepError::PiecesOfAnotherHull),
+        }
+    }
+
+    /// The waterline segments, world orientation relative to the centre of mass.
+    pub fn waterline(&self) -> &[WaterlineSegment<T>] {
+        &self.waterline[..self.counts.waterline]
+    }
 }
 
 #[cfg(feature = "alloc")]
@@ -849,14 +915,9 @@ impl<T: Real> Scratch<T> {
             points_ws: alloc::vec![Point3::origin(); v],
             heights: alloc::vec![T::zero(); v],
             water_velocities: alloc::vec![Vector3::zeros(); v],
-            blocks: alloc::vec![PieceBlock::empty(); hull.block_count()],
-            cut: alloc::vec![SubmergedTriangle::default(); hull.submerged_capacity()],
-            waterline: alloc::vec![WaterlineSegment::default(); hull.waterline_capacity()],
             previous_flux: alloc::vec![T::lit(f64::NAN); hull.triangles().len()],
             wave_grid: alloc::vec![T::zero(); wave_grid_len(v)],
-            counts: PieceCounts::default(),
-            frame: PieceFrame::identity(),
-            kept_for: (0, 0),
+            pieces: KeptPieces::new(hull),
         }
     }
 
@@ -895,7 +956,7 @@ impl<T: Real> Scratch<T> {
         hull: &Hull<'_, T>,
         input: &StepInput<'_, T, W>,
     ) -> Result<WaterForces<T>, StepError> {
-        self.counts = PieceCounts::default();
+        self.pieces.clear();
         let mut buffers = StepBuffers {
             heights: &mut self.heights,
             points_ws: &mut self.points_ws,
@@ -903,9 +964,10 @@ impl<T: Real> Scratch<T> {
             previous_flux: &mut self.previous_flux,
             wave_grid: &mut self.wave_grid,
         };
-        let mut pieces = PieceBuffers::new(hull, &mut self.blocks, &mut self.cut, &mut self.waterline)?;
+        let kept = &mut self.pieces;
+        let mut pieces = PieceBuffers::new(hull, &mut kept.blocks, &mut kept.cut, &mut kept.waterline)?;
         let result = compute(hull, input, &mut buffers, &mut pieces)?;
-        (self.counts, self.frame, self.kept_for) = (pieces.counts(), *pieces.frame(), identity(hull));
+        (kept.counts, kept.frame, kept.kept_for) = (pieces.counts(), *pieces.frame(), identity(hull));
         Ok(result)
     }
 
@@ -917,41 +979,34 @@ impl<T: Real> Scratch<T> {
         input: &StepInput<'_, T, W>,
         pieces: &mut S,
     ) -> Result<WaterForces<T>, StepError> {
-        self.counts = PieceCounts::default();
+        self.pieces.clear();
         compute(hull, input, &mut self.buffers(), pieces)
     }
 
     /// How many submerged triangles and waterline segments the last step kept (without the
     /// hull: the count of [`Scratch::submerged`]).
     pub fn piece_counts(&self) -> PieceCounts {
-        let whole = self.blocks[..self.counts.blocks].iter().map(|b| b.len()).sum();
-        PieceCounts { whole, ..self.counts }
+        self.pieces.counts()
     }
 
     /// The submerged triangles of the last step that kept them
-    /// ([`Scratch::compute_with_pieces`]): iterate for [`SubmergedTriangle`]s in the world
-    /// orientation relative to the centre of mass. `hull` is the hull of that step (the
-    /// triangles submerged whole are read from its blocks).
-    ///
-    /// Errors: [`StepError::PiecesOfAnotherHull`] when `hull` is not the one the pieces were
-    /// kept for (no pieces kept reads as none, whatever the hull). The check compares the
-    /// address and length of the hull's blocks: it catches another live hull, not a hull
-    /// dropped and another built in its place at the same address (read the pieces before
-    /// dropping the hull they came from).
+    /// ([`Scratch::compute_with_pieces`]): see [`KeptPieces::submerged`].
     pub fn submerged<'s>(&'s self, hull: &Hull<'s, T>) -> Result<Submerged<'s, T>, StepError> {
-        let (blocks, cut) = (&self.blocks[..self.counts.blocks], &self.cut[..self.counts.cut]);
-        if blocks.is_empty() {
-            return Ok(Submerged::new(&[], blocks, cut, self.frame));
-        }
-        match hull.lanes() {
-            Some(lanes) if identity(hull) == self.kept_for => Ok(Submerged::new(lanes, blocks, cut, self.frame)),
-            _ => Err(StepError::PiecesOfAnotherHull),
-        }
+        self.pieces.submerged(hull)
     }
 
     /// The waterline segments of the last step that kept them.
     pub fn waterline(&self) -> &[WaterlineSegment<T>] {
-        &self.waterline[..self.counts.waterline]
+        self.pieces.waterline()
+    }
+
+    /// Exchanges the last step's pieces with `other`'s storage, which must have been made for
+    /// a hull of this one's size ([`KeptPieces::new`]; the next
+    /// [`Scratch::compute_with_pieces`] checks): afterwards `other` holds the pieces, to be
+    /// read while this scratch computes further steps, and this scratch holds none. No copy.
+    pub fn swap_pieces(&mut self, other: &mut KeptPieces<T>) {
+        core::mem::swap(&mut self.pieces, other);
+        self.pieces.clear();
     }
 
     /// The vertex heights above the water, m, of the last step in water that is not still

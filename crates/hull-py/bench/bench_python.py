@@ -58,13 +58,46 @@ def main() -> None:
             positions = rng.uniform(-0.3, 0.3, size=(poses, 3))
             quats = rng.normal(size=(poses, 4))
             quats /= np.linalg.norm(quats, axis=1, keepdims=True)
-            t_batch = per_call(lambda: solver.compute_batch(water, positions, quats, params=hs), 1)
+            t_batch = per_call(lambda: solver.compute_batch(water, positions, quats, params=hs, threads=1), 1)
             rows.append((f"Solver.compute_batch, {name}, per pose", n, t_batch / poses))
+    rows.extend(single_poses())
     rows.extend(sea_batch())
     rows.extend(analysis())
     print(f"{'call':<45} {'triangles':>9} {'µs per call':>12} {'ns per triangle':>16}")
     for label, n, t in rows:
         print(f"{label:<45} {n:>9} {t * 1e6:>12.2f} {t * 1e9 / n:>16.2f}")
+
+
+def single_poses() -> list[tuple[str, int, float]]:
+    """Issue 18's single-pose target: `Solver.compute` and `hull.compute` against a pose of
+    `compute_batch` on one thread (at most 1.5×), on the Wigley hull heeled 10° at the same
+    pose, hydrostatics only; reading the pieces afterwards; and the batch on every core."""
+    h = hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 60, 26)
+    n = len(h.triangles)
+    water, hs = hull.FlatWater(), hull.Params.hydrostatics_only()
+    heel = np.radians(10.0)
+    position, q = np.array([0.0, -0.1, 0.0]), np.array([np.sin(heel / 2), 0.0, 0.0, np.cos(heel / 2)])
+    poses = 400
+    positions, quats = np.tile(position, (poses, 1)), np.tile(q, (poses, 1))
+    solver = hull.Solver(h)
+
+    def best(fn, repeat: int) -> float:
+        return min(per_call(fn, repeat) for _ in range(5))
+
+    batched = best(lambda: solver.compute_batch(water, positions, quats, params=hs, threads=1), 1) / poses
+    single = best(lambda: solver.compute(water, position, q, params=hs), 200)
+    free = best(lambda: hull.compute(h, water, position, q, params=hs), 200)
+    read = best(lambda: solver.compute(water, position, q, params=hs).submerged_triangles, 50)
+    buoyancy = best(lambda: solver.compute(water, position, q, params=hs).center_of_buoyancy, 50)
+    cores = best(lambda: solver.compute_batch(water, positions, quats, params=hs), 1) / poses
+    return [
+        ("compute_batch, Wigley 10°, one thread, per pose", n, batched),
+        (f"Solver.compute, Wigley 10°: {single / batched:.2f}x batched", n, single),
+        (f"hull.compute, Wigley 10°: {free / batched:.2f}x batched", n, free),
+        (f"Solver.compute + submerged_triangles: {read / batched:.1f}x", n, read),
+        (f"Solver.compute + center_of_buoyancy: {buoyancy / batched:.1f}x", n, buoyancy),
+        (f"compute_batch, every core, per pose: {batched / cores:.2f}x faster", n, cores),
+    ]
 
 
 def sea_batch() -> list[tuple[str, int, float]]:
@@ -92,7 +125,7 @@ def sea_batch() -> list[tuple[str, int, float]]:
     ]:
         def batch() -> object:
             return solver.compute_batch(
-                water, positions, quats, linear_velocities=velocities, angular_velocities=spins, time=3.0, params=every
+                water, positions, quats, linear_velocities=velocities, angular_velocities=spins, time=3.0, params=every, threads=1
             )
 
         rows.append((f"compute_batch, Wigley, every force, {label}", n, min(per_call(batch, 1) for _ in range(3)) / poses))
@@ -110,7 +143,7 @@ def analysis() -> list[tuple[str, int, float]]:
     poses = 200
     positions = np.tile([0.0, -0.1, 0.0], (poses, 1))
     quats = np.tile([0.0, 0.0, 0.0, 1.0], (poses, 1))
-    batched = min(per_call(lambda: solver.compute_batch(hull.FlatWater(), positions, quats, params=hs), 1) for _ in range(3)) / poses
+    batched = min(per_call(lambda: solver.compute_batch(hull.FlatWater(), positions, quats, params=hs, threads=1), 1) for _ in range(3)) / poses
     rows = [("compute_batch, Wigley, hydrostatics, per pose", n, batched)]
     for label, heel in [("upright", 0.0), ("from 30°", 30.0)]:
         eq = hull.equilibrium(h, mass, com, heel=heel)

@@ -1,9 +1,9 @@
 //! `hull.Hull`: a validated triangle mesh in the body frame.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
-use hull_core::OwnedHull;
 use hull_core::nalgebra::Point3;
+use hull_core::{KeptPieces, OwnedHull, Scratch};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 
@@ -14,18 +14,110 @@ use crate::errors::{argument, mesh};
 #[pyclass(module = "hull._hull", frozen, name = "Hull")]
 #[derive(Clone)]
 pub struct PyHull {
-    pub inner: OwnedHull<f64>,
+    /// Shared, not copied, by the solvers and results made from this hull.
+    pub inner: Arc<OwnedHull<f64>>,
     closed: Result<(), hull_core::MeshError>,
     /// The mesh in `f32` for `World` bodies, built at the first `World.add_body` and shared
     /// by every body added with this hull (one copy of its triangle blocks for a fleet).
-    single: OnceLock<Arc<OwnedHull<f32>>>,
+    single: Arc<OnceLock<Arc<OwnedHull<f32>>>>,
+    /// Buffers sized for this hull, kept between calls so that a call does not allocate them.
+    pub spare: Arc<Spare>,
+}
+
+/// Step buffers of one hull waiting to be reused: scratches for `Solver`s, `hull.compute` and
+/// the threads of `compute_batch` (with no slamming history: it is forgotten when they are
+/// given back), and piece storage for the results of `Solver.compute` (given back when a
+/// result is dropped).
+#[derive(Default)]
+pub struct Spare {
+    scratches: Mutex<Vec<Scratch<f64>>>,
+    pieces: Mutex<Vec<KeptPieces<f64>>>,
+}
+
+/// Spare piece storages kept at most: a loop holding one result while it computes the next
+/// needs one.
+const SPARE_PIECES: usize = 2;
+
+impl Spare {
+    /// A scratch for `hull` (a kept one, or a new one).
+    fn scratch(&self, hull: &OwnedHull<f64>) -> Scratch<f64> {
+        let kept = self.scratches.lock().ok().and_then(|mut s| s.pop());
+        kept.unwrap_or_else(|| Scratch::new(&hull.as_hull()))
+    }
+
+    /// Keeps `scratch` for a later call (at most one per core); its history must be empty.
+    fn keep_scratch(&self, scratch: Scratch<f64>) {
+        if let Ok(mut s) = self.scratches.lock()
+            && s.len() < cores()
+        {
+            s.push(scratch);
+        }
+    }
+
+    /// Piece storage for `hull` (a kept one, or a new one).
+    pub fn pieces(&self, hull: &OwnedHull<f64>) -> KeptPieces<f64> {
+        let kept = self.pieces.lock().ok().and_then(|mut p| p.pop());
+        kept.unwrap_or_else(|| KeptPieces::new(&hull.as_hull()))
+    }
+
+    /// Keeps `pieces`' storage for a later result.
+    pub fn keep_pieces(&self, mut pieces: KeptPieces<f64>) {
+        if let Ok(mut p) = self.pieces.lock()
+            && p.len() < SPARE_PIECES
+        {
+            pieces.clear();
+            p.push(pieces);
+        }
+    }
+}
+
+/// A scratch from a hull's spares, given back to them when dropped with its slamming history
+/// forgotten (so a spare never carries another solver's history).
+pub struct PooledScratch {
+    /// `Some` until dropped.
+    scratch: Option<Scratch<f64>>,
+    spare: Arc<Spare>,
+}
+
+impl std::ops::Deref for PooledScratch {
+    type Target = Scratch<f64>;
+    fn deref(&self) -> &Scratch<f64> {
+        self.scratch.as_ref().expect("taken only when dropped")
+    }
+}
+
+impl std::ops::DerefMut for PooledScratch {
+    fn deref_mut(&mut self) -> &mut Scratch<f64> {
+        self.scratch.as_mut().expect("taken only when dropped")
+    }
+}
+
+impl Drop for PooledScratch {
+    fn drop(&mut self) {
+        if let Some(mut scratch) = self.scratch.take() {
+            scratch.reset_history();
+            self.spare.keep_scratch(scratch);
+        }
+    }
+}
+
+/// The cores this process may run on, asked once (the question reads files on Linux).
+pub fn cores() -> usize {
+    static CORES: OnceLock<usize> = OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 impl PyHull {
     pub fn from_parts(vertices: Vec<Point3<f64>>, tris: Vec<[u32; 3]>) -> PyResult<Self> {
         let inner = OwnedHull::new(vertices, tris).map_err(mesh)?;
         let closed = inner.as_hull().check_closed_alloc();
-        Ok(Self { inner, closed, single: OnceLock::new() })
+        Ok(Self { inner: Arc::new(inner), closed, single: Arc::default(), spare: Arc::default() })
+    }
+
+    /// A scratch for this hull: a spare one (building one costs tens of poses), given back
+    /// when dropped.
+    pub fn scratch(&self) -> PooledScratch {
+        PooledScratch { scratch: Some(self.spare.scratch(&self.inner)), spare: self.spare.clone() }
     }
 
     /// The hull in `f32`, shared by the `World` bodies that use it.

@@ -34,6 +34,7 @@ fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<solver::Wrench>()?;
     m.add_class::<solver::Forces>()?;
     m.add_class::<solver::Solver>()?;
+    m.add_class::<solver::Batch>()?;
     m.add_function(wrap_pyfunction!(solver::compute, m)?)?;
     m.add_function(wrap_pyfunction!(solver::natural_radiation, m)?)?;
     m.add_class::<world::World>()?;

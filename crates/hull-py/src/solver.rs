@@ -2,16 +2,17 @@
 
 use hull_core::nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use hull_core::{
-    BodyMotion, BodyPose, Displacement, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, Real, Scratch, StepInput,
+    BodyMotion, BodyPose, Fluid, ForceBreakdown, ForceKind, HydrodynamicParams, KeptPieces, Real, Scratch, StepInput,
     Submerged, WaterForces, WaterlineSegment,
 };
-use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyDictMethods};
+use std::sync::OnceLock;
 
 use crate::arrays::{Seconds, floats, scalar, to_numpy, vec3, vectors};
 use crate::errors::{argument, step};
-use crate::hull::PyHull;
+use crate::hull::{PooledScratch, PyHull};
 use crate::water::{Water, water_of};
 
 fn array3<'py>(py: Python<'py>, v: &Vector3<f64>) -> Bound<'py, PyArrayDyn<f64>> {
@@ -146,25 +147,155 @@ pub struct Forces {
     breakdown: Vec<(&'static str, Wrench)>,
     wetted_area: f64,
     waterline_length: f64,
-    displaced_volume: f64,
-    /// `None` when the step kept no pieces (the centre needs them).
-    center_of_buoyancy: Option<Point3<f64>>,
     center_of_mass: Point3<f64>,
-    /// Whether the step kept its pieces (`submerged`, `depths`, `waterline` are empty else).
-    pieces: bool,
+    /// The hydrostatic force's vertical component over `ρ g`: the displaced volume when the
+    /// step kept no pieces.
+    hydrostatic_volume: f64,
+    pieces: Pieces,
+}
+
+/// A step's pieces as `Forces` holds them.
+enum Pieces {
+    /// The step kept none.
+    None,
+    /// Read already (a `World` step, whose bodies may have several hulls).
+    Read(Read),
+    /// As the step left them, read at the first access (`Solver.compute`: a loop reading the
+    /// forces alone never pays for turning every piece to the world). The storage goes back
+    /// to the hull's spares when the result is dropped.
+    Kept(Box<Kept>),
+}
+
+struct Kept {
+    hull: PyHull,
+    /// `Some` until the result is dropped.
+    pieces: Option<KeptPieces<f64>>,
+    displacement: OnceLock<(f64, Point3<f64>)>,
+    submerged: OnceLock<(Vec<f64>, Vec<f64>)>,
+    waterline: OnceLock<Vec<f64>>,
+}
+
+/// Pieces turned to world arrays: corners, depths and waterline points flat, m; the displaced
+/// volume, m³, and its centre, world.
+#[derive(Default)]
+struct Read {
     submerged: Vec<f64>,
     depths: Vec<f64>,
     waterline: Vec<f64>,
+    volume: f64,
+    center: Point3<f64>,
+}
+
+impl Read {
+    /// Adds one hull's submerged triangles, relative to the centre of mass `g` (world
+    /// orientation).
+    fn add_submerged<T: Real>(&mut self, g: &Point3<f64>, submerged: Submerged<'_, T>) {
+        for t in submerged {
+            for p in &t.points {
+                self.submerged.extend_from_slice(&world(g, p));
+            }
+            self.depths.extend_from_slice(&t.depths.map(Real::to_f64));
+        }
+    }
+
+    /// Adds one hull's waterline segments, relative to `g`.
+    fn add_waterline<T: Real>(&mut self, g: &Point3<f64>, segments: &[WaterlineSegment<T>]) {
+        for s in segments {
+            for p in &s.points {
+                self.waterline.extend_from_slice(&world(g, p));
+            }
+        }
+    }
+
+    /// Adds one hull's pieces, relative to `g`.
+    fn add<T: Real>(&mut self, g: &Point3<f64>, submerged: Submerged<'_, T>, segments: &[WaterlineSegment<T>]) {
+        self.add_submerged(g, submerged);
+        self.add_waterline(g, segments);
+        let (volume, moment) = displacement(submerged);
+        // The centre accumulates as a moment until `finish`.
+        self.volume += volume;
+        self.center += moment;
+    }
+
+    /// The centre from the summed moments.
+    fn finish(mut self, g: &Point3<f64>) -> Self {
+        self.center = centre(g, self.volume, self.center.coords);
+        self
+    }
+}
+
+/// A point `p` relative to `g` in the world, as `[x, y, z]`, m.
+fn world<T: Real>(g: &Point3<f64>, p: &Vector3<T>) -> [f64; 3] {
+    [g.x + p.x.to_f64(), g.y + p.y.to_f64(), g.z + p.z.to_f64()]
+}
+
+/// The displaced volume of `pieces`, m³, and its first moment about the centre of mass.
+fn displacement<T: Real>(pieces: Submerged<'_, T>) -> (f64, Vector3<f64>) {
+    let d = pieces.displacement();
+    let volume = d.volume.to_f64();
+    (volume, d.center.map(Real::to_f64) * volume)
+}
+
+/// The centre of a volume from its moment about `g` (`g` itself for no volume).
+fn centre(g: &Point3<f64>, volume: f64, moment: Vector3<f64>) -> Point3<f64> {
+    if volume != 0.0 { g + moment / volume } else { *g }
+}
+
+impl Drop for Kept {
+    fn drop(&mut self) {
+        if let Some(pieces) = self.pieces.take() {
+            self.hull.spare.keep_pieces(pieces);
+        }
+    }
+}
+
+impl Kept {
+    fn pieces(&self) -> &KeptPieces<f64> {
+        self.pieces.as_ref().expect("kept pieces are taken only when the result is dropped")
+    }
+
+    fn submerged(&self) -> PyResult<Submerged<'_, f64>> {
+        // Kept for this very hull (the solver's): the hull check passes.
+        self.pieces().submerged(&self.hull.inner.as_hull()).map_err(step)
+    }
+
+    fn displacement(&self, g: &Point3<f64>) -> PyResult<(f64, Point3<f64>)> {
+        if let Some(d) = self.displacement.get() {
+            return Ok(*d);
+        }
+        let (volume, moment) = displacement(self.submerged()?);
+        Ok(*self.displacement.get_or_init(|| (volume, centre(g, volume, moment))))
+    }
+
+    fn read_submerged(&self, g: &Point3<f64>) -> PyResult<&(Vec<f64>, Vec<f64>)> {
+        if let Some(read) = self.submerged.get() {
+            return Ok(read);
+        }
+        let mut read = Read::default();
+        read.add_submerged(g, self.submerged()?);
+        Ok(self.submerged.get_or_init(|| (read.submerged, read.depths)))
+    }
+
+    fn read_waterline(&self, g: &Point3<f64>) -> &[f64] {
+        self.waterline.get_or_init(|| {
+            let mut read = Read::default();
+            read.add_waterline(g, self.pieces().waterline());
+            read.waterline
+        })
+    }
 }
 
 impl Forces {
-    pub fn new(
-        out: &WaterForces<f64>,
-        pieces: Submerged<'_, f64>,
-        waterline: &[WaterlineSegment<f64>],
-        specific_weight: f64,
-    ) -> Self {
-        Self::from_parts(
+    /// `Solver.compute`'s result, holding `pieces` of `hull` to read at the first access.
+    fn kept(out: &WaterForces<f64>, hull: PyHull, pieces: KeptPieces<f64>, specific_weight: f64) -> Self {
+        let kept = Kept {
+            hull,
+            pieces: Some(pieces),
+            displacement: OnceLock::new(),
+            submerged: OnceLock::new(),
+            waterline: OnceLock::new(),
+        };
+        let mut forces = Self::from_parts(
             out.force,
             out.torque,
             &out.breakdown,
@@ -172,8 +303,10 @@ impl Forces {
             out.waterline_length,
             out.center_of_mass,
             specific_weight,
-            Some([(pieces, waterline)]),
-        )
+            None::<[(Submerged<'_, f64>, &[WaterlineSegment<f64>]); 0]>,
+        );
+        forces.pieces = Pieces::Kept(Box::new(kept));
+        forces
     }
 
     /// From any scalar's results (the rapier world runs in `f32`); `pieces` holds each hull's
@@ -192,47 +325,29 @@ impl Forces {
         pieces: Option<impl IntoIterator<Item = (Submerged<'a, T>, &'a [WaterlineSegment<T>])>>,
     ) -> Self {
         let f = |v: Vector3<T>| v.map(Real::to_f64);
-        let (force, torque, wetted_area, waterline_length) =
-            (f(force), f(torque), wetted_area.to_f64(), waterline_length.to_f64());
-        let center_of_mass = Point3::from(f(center_of_mass.coords));
-        let g = center_of_mass;
-        let (mut submerged, mut depths, mut waterline) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut volume, mut moment) = (0.0, Vector3::zeros());
-        let kept = pieces.is_some();
-        for (submerged_pieces, segments) in pieces.into_iter().flatten() {
-            for t in submerged_pieces {
-                submerged
-                    .extend(t.points.iter().flat_map(|p| [g.x + p.x.to_f64(), g.y + p.y.to_f64(), g.z + p.z.to_f64()]));
-                depths.extend(t.depths.map(Real::to_f64));
+        let g = Point3::from(f(center_of_mass.coords));
+        let pieces = match pieces {
+            None => Pieces::None,
+            Some(hulls) => {
+                let mut read = Read::default();
+                for (submerged, segments) in hulls {
+                    read.add(&g, submerged, segments);
+                }
+                Pieces::Read(read.finish(&g))
             }
-            for s in segments {
-                waterline
-                    .extend(s.points.iter().flat_map(|p| [g.x + p.x.to_f64(), g.y + p.y.to_f64(), g.z + p.z.to_f64()]));
-            }
-            let d = Displacement::from_submerged(submerged_pieces);
-            volume += d.volume.to_f64();
-            moment += f(d.center) * d.volume.to_f64();
-        }
-        let center = kept.then(|| if volume != 0.0 { g + moment / volume } else { g });
-        if !kept {
-            let hydrostatic = breakdown[ForceKind::Hydrostatic].force.y.to_f64();
-            volume = if specific_weight > 0.0 { hydrostatic / specific_weight } else { 0.0 };
-        }
+        };
+        let hydrostatic = breakdown[ForceKind::Hydrostatic].force.y.to_f64();
         let breakdown =
             breakdown.iter().map(|(k, w)| (k.name(), Wrench { force: f(w.force), torque: f(w.torque) })).collect();
         Self {
-            force,
-            torque,
+            force: f(force),
+            torque: f(torque),
             breakdown,
-            wetted_area,
-            waterline_length,
-            displaced_volume: volume,
-            center_of_buoyancy: center,
-            center_of_mass,
-            pieces: kept,
-            submerged,
-            depths,
-            waterline,
+            wetted_area: wetted_area.to_f64(),
+            waterline_length: waterline_length.to_f64(),
+            center_of_mass: g,
+            hydrostatic_volume: if specific_weight > 0.0 { hydrostatic / specific_weight } else { 0.0 },
+            pieces,
         }
     }
 }
@@ -245,8 +360,37 @@ fn no_pieces(what: &str) -> PyErr {
 }
 
 impl Forces {
-    fn require_pieces(&self, what: &str) -> PyResult<()> {
-        if self.pieces { Ok(()) } else { Err(no_pieces(what)) }
+    /// The displaced volume and its centre, `None` for the centre without pieces.
+    fn displacement(&self) -> PyResult<(f64, Option<Point3<f64>>)> {
+        Ok(match &self.pieces {
+            Pieces::None => (self.hydrostatic_volume, None),
+            Pieces::Read(read) => (read.volume, Some(read.center)),
+            Pieces::Kept(kept) => {
+                let (volume, center) = kept.displacement(&self.center_of_mass)?;
+                (volume, Some(center))
+            }
+        })
+    }
+
+    /// The submerged triangles' corners and depths, flat, world, m.
+    fn submerged(&self, what: &str) -> PyResult<(&[f64], &[f64])> {
+        match &self.pieces {
+            Pieces::None => Err(no_pieces(what)),
+            Pieces::Read(read) => Ok((&read.submerged, &read.depths)),
+            Pieces::Kept(kept) => {
+                let (corners, depths) = kept.read_submerged(&self.center_of_mass)?;
+                Ok((corners, depths))
+            }
+        }
+    }
+
+    /// The waterline segments' ends, flat, world, m.
+    fn waterline_points(&self) -> PyResult<&[f64]> {
+        match &self.pieces {
+            Pieces::None => Err(no_pieces("waterline")),
+            Pieces::Read(read) => Ok(&read.waterline),
+            Pieces::Kept(kept) => Ok(kept.read_waterline(&self.center_of_mass)),
+        }
     }
 }
 
@@ -284,13 +428,13 @@ impl Forces {
     /// Displaced volume, m³ (exact in flat water; in waves the volume the hydrostatic force
     /// corresponds to).
     #[getter]
-    fn displaced_volume(&self) -> f64 {
-        self.displaced_volume
+    fn displaced_volume(&self) -> PyResult<f64> {
+        Ok(self.displacement()?.0)
     }
     /// Centre of buoyancy, world, m (flat water; see `displaced_volume`).
     #[getter]
     fn center_of_buoyancy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let center = self.center_of_buoyancy.ok_or_else(|| no_pieces("center_of_buoyancy"))?;
+        let center = self.displacement()?.1.ok_or_else(|| no_pieces("center_of_buoyancy"))?;
         Ok(array3(py, &center.coords))
     }
     /// The centre of mass the torques are about, world, m.
@@ -301,21 +445,42 @@ impl Forces {
     /// Submerged triangles, world, `(k, 3, 3)`, m.
     #[getter]
     fn submerged_triangles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        self.require_pieces("submerged_triangles")?;
-        self.submerged.to_pyarray(py).reshape(vec![self.submerged.len() / 9, 3, 3])
+        let (corners, _) = self.submerged("submerged_triangles")?;
+        corners.to_pyarray(py).reshape(vec![corners.len() / 9, 3, 3])
     }
     /// Depth below the water at each corner of the submerged triangles, `(k, 3)`, m.
     #[getter]
     fn submerged_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        self.require_pieces("submerged_depths")?;
-        self.depths.to_pyarray(py).reshape(vec![self.depths.len() / 3, 3])
+        let (_, depths) = self.submerged("submerged_depths")?;
+        depths.to_pyarray(py).reshape(vec![depths.len() / 3, 3])
     }
     /// Waterline segments, world, `(s, 2, 3)`, m.
     #[getter]
     fn waterline<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        self.require_pieces("waterline")?;
-        self.waterline.to_pyarray(py).reshape(vec![self.waterline.len() / 6, 2, 3])
+        let points = self.waterline_points()?;
+        points.to_pyarray(py).reshape(vec![points.len() / 6, 2, 3])
     }
+    /// The waterplane's moments from the waterline, by Green's theorem over its closed
+    /// loops, horizontal coordinates relative to `(x0, z0)` (world, m): `(A, ∫x dA, ∫z dA,
+    /// ∫x² dA, ∫z² dA, ∫xz dA)`, m² to m⁴, signed so that `A ≥ 0` (every segment is oriented
+    /// alike by the cut). For the analysis (`equilibrium`, `gz_curve`, `hydrostatics`).
+    fn _waterplane_moments(&self, x0: f64, z0: f64) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
+        let points = self.waterline_points()?;
+        let [mut a, mut sx, mut sz, mut ixx, mut izz, mut ixz] = [0.0; 6];
+        for s in points.chunks_exact(6) {
+            let (x1, z1, x2, z2) = (s[0] - x0, s[2] - z0, s[3] - x0, s[5] - z0);
+            let c = x1 * z2 - x2 * z1;
+            a += c;
+            sx += c * (x1 + x2);
+            sz += c * (z1 + z2);
+            ixx += c * (x1 * x1 + x1 * x2 + x2 * x2);
+            izz += c * (z1 * z1 + z1 * z2 + z2 * z2);
+            ixz += c * (2.0 * x1 * z1 + x1 * z2 + x2 * z1 + 2.0 * x2 * z2);
+        }
+        let sign = if a < 0.0 { -1.0 } else { 1.0 };
+        Ok((sign * a / 2.0, sign * sx / 6.0, sign * sz / 6.0, sign * ixx / 12.0, sign * izz / 12.0, sign * ixz / 24.0))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Forces(force={:?}, torque={:?}, wetted_area={:.6})",
@@ -392,19 +557,15 @@ fn fluid(water: &Water) -> Fluid<f64> {
     Fluid { density: water.spec.density, gravity: water.spec.gravity }
 }
 
-/// A force array and a torque array.
-type ArrayPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
-
 /// Preallocated buffers for repeated steps of one hull (and its slamming history).
 #[pyclass(module = "hull._hull")]
 pub struct Solver {
     hull: PyHull,
-    scratch: Scratch<f64>,
+    scratch: PooledScratch,
 }
 
 impl Solver {
-    /// One step at `pose`; with `pieces` the submerged triangles and waterline are kept for
-    /// `Forces` (the batch, which returns the forces alone, keeps none: the same forces).
+    /// One step at `pose` on the solver's scratch (see [`step_on`]).
     fn step(
         &mut self,
         water: &Water,
@@ -412,16 +573,83 @@ impl Solver {
         m: &Motion,
         pieces: bool,
     ) -> Result<WaterForces<f64>, hull_core::StepError> {
-        let motion =
-            BodyMotion { linear_velocity: m.linear_velocity, angular_velocity: m.angular_velocity, mass: m.mass };
-        let input = StepInput::new(BodyPose::new(pose, m.center_of_mass), &water.surface)
-            .time(m.time)
-            .dt(m.dt)
-            .motion(motion)
-            .fluid(fluid(water))
-            .params(m.params);
-        let hull = self.hull.inner.as_hull();
-        if pieces { self.scratch.compute_with_pieces(&hull, &input) } else { self.scratch.compute(&hull, &input) }
+        step_on(&mut self.scratch, &self.hull, water, pose, m, pieces)
+    }
+}
+
+/// One step of `hull` at `pose` on `scratch`; with `pieces` the submerged triangles and
+/// waterline are kept in the scratch for `Forces` (the batch, which returns the forces
+/// alone, keeps none: the same forces).
+fn step_on(
+    scratch: &mut Scratch<f64>,
+    hull: &PyHull,
+    water: &Water,
+    pose: Isometry3<f64>,
+    m: &Motion,
+    pieces: bool,
+) -> Result<WaterForces<f64>, hull_core::StepError> {
+    let motion = BodyMotion { linear_velocity: m.linear_velocity, angular_velocity: m.angular_velocity, mass: m.mass };
+    let input = StepInput::new(BodyPose::new(pose, m.center_of_mass), &water.surface)
+        .time(m.time)
+        .dt(m.dt)
+        .motion(motion)
+        .fluid(fluid(water))
+        .params(m.params);
+    let hull = hull.inner.as_hull();
+    if pieces { scratch.compute_with_pieces(&hull, &input) } else { scratch.compute(&hull, &input) }
+}
+
+/// `threads=`: None for every core, else a positive count.
+fn thread_count(threads: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+    let Some(threads) = threads.filter(|t| !t.is_none()) else { return Ok(crate::hull::cores()) };
+    let bad =
+        || argument(format!("threads: expected a positive number of threads or None (every core), got {threads}"));
+    if threads.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(bad());
+    }
+    match threads.extract::<i64>() {
+        Ok(count) if count >= 1 => Ok(usize::try_from(count).unwrap_or(usize::MAX)),
+        _ => Err(bad()),
+    }
+}
+
+/// The result of `Solver.compute_batch`: forces and torques, one row per pose. Unpacks as
+/// `force, torque`.
+#[pyclass(module = "hull._hull", frozen)]
+pub struct Batch {
+    force: Py<PyArrayDyn<f64>>,
+    torque: Py<PyArrayDyn<f64>>,
+}
+
+#[pymethods]
+impl Batch {
+    /// Forces, world frame, N, `(N, 3)`.
+    #[getter]
+    fn force(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.force.clone_ref(py)
+    }
+    /// Torques about the centre of mass, world frame, N·m, `(N, 3)`.
+    #[getter]
+    fn torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.torque.clone_ref(py)
+    }
+    fn __len__(&self) -> usize {
+        2
+    }
+    fn __getitem__(&self, py: Python<'_>, index: isize) -> PyResult<Py<PyArrayDyn<f64>>> {
+        match index {
+            0 | -2 => Ok(self.force.clone_ref(py)),
+            1 | -1 => Ok(self.torque.clone_ref(py)),
+            _ => Err(pyo3::exceptions::PyIndexError::new_err("Batch has two items: force, torque")),
+        }
+    }
+    fn __iter__(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let items = pyo3::types::PyTuple::new(py, [self.force.clone_ref(py), self.torque.clone_ref(py)])?;
+        Ok(items.as_any().try_iter()?.into_any().unbind())
+    }
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let n = self.force.bind(py).shape().first().copied().unwrap_or(0);
+        format!("Batch({n} poses: force, torque)")
     }
 }
 
@@ -429,8 +657,7 @@ impl Solver {
 impl Solver {
     #[new]
     fn py_new(hull: PyRef<'_, PyHull>) -> Self {
-        let scratch = Scratch::new(&hull.inner.as_hull());
-        Self { hull: hull.clone(), scratch }
+        Self { hull: hull.clone(), scratch: hull.scratch() }
     }
 
     /// The forces on the hull at one pose (see `hull.compute`). Keeps the slamming history
@@ -461,16 +688,20 @@ impl Solver {
             crate::arrays::rotation(rotation, "rotation")?,
         );
         let out = py.detach(|| self.step(water, pose, &m, true)).map_err(step)?;
-        let pieces = self.scratch.submerged(&self.hull.inner.as_hull()).map_err(step)?;
-        Ok(Forces::new(&out, pieces, self.scratch.waterline(), fluid(water).specific_weight()))
+        let mut pieces = self.hull.spare.pieces(&self.hull.inner);
+        self.scratch.swap_pieces(&mut pieces);
+        Ok(Forces::kept(&out, self.hull.clone(), pieces, fluid(water).specific_weight()))
     }
 
     /// The forces at many poses without a Python loop: `positions` `(N, 3)`, `rotations`
-    /// `(N, 4)` quaternions or `(N, 3, 3)` matrices, optional `(N, 3)` velocities. Returns
-    /// `(force, torque)`, each `(N, 3)`. No slamming (the poses are independent).
+    /// `(N, 4)` quaternions or `(N, 3, 3)` matrices, optional `(N, 3)` velocities. Returns a
+    /// `Batch` (`.force`, `.torque`, each `(N, 3)`; it unpacks as `force, torque`). No
+    /// slamming (the poses are independent). The poses are spread over `threads` threads
+    /// (default: every core this process may use), without the GIL; the results are the same
+    /// bits whatever the count.
     #[pyo3(
-        signature = (water, positions, rotations, *, linear_velocities = None, angular_velocities = None, center_of_mass = None, time = Seconds(0.0), params = None),
-        text_signature = "($self, water, positions, rotations, *, linear_velocities=None, angular_velocities=None, center_of_mass=None, time=0.0, params=None)"
+        signature = (water, positions, rotations, *, linear_velocities = None, angular_velocities = None, center_of_mass = None, time = Seconds(0.0), params = None, threads = None),
+        text_signature = "($self, water, positions, rotations, *, linear_velocities=None, angular_velocities=None, center_of_mass=None, time=0.0, params=None, threads=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn compute_batch<'py>(
@@ -484,34 +715,75 @@ impl Solver {
         center_of_mass: Option<&Bound<'py, PyAny>>,
         time: Seconds,
         params: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<ArrayPair<'py>> {
+        threads: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Batch> {
         let water = water_of(water)?;
         let m = motion(&self.hull, water, None, None, center_of_mass, time.0, params, None, None)?;
+        let threads = thread_count(threads)?;
         let positions = vectors(positions, "positions", None)?;
         let n = positions.len();
         let rotations = crate::arrays::rotations(rotations, "rotations", n)?;
         let lin = linear_velocities.map(|v| vectors(v, "linear_velocities", Some(n))).transpose()?;
         let ang = angular_velocities.map(|v| vectors(v, "angular_velocities", Some(n))).transpose()?;
-        let result: Result<Vec<f64>, (usize, hull_core::StepError)> = py.detach(|| {
-            let mut out = Vec::with_capacity(6 * n);
-            let mut torques = Vec::with_capacity(3 * n);
-            for i in 0..n {
-                let mi = Motion {
-                    linear_velocity: lin.as_ref().map_or(Vector3::zeros(), |v| v[i]),
-                    angular_velocity: ang.as_ref().map_or(Vector3::zeros(), |v| v[i]),
-                    ..m
+        let pose = |i: usize| {
+            let motion = Motion {
+                linear_velocity: lin.as_ref().map_or(Vector3::zeros(), |v| v[i]),
+                angular_velocity: ang.as_ref().map_or(Vector3::zeros(), |v| v[i]),
+                ..m
+            };
+            (Isometry3::from_parts(Translation3::from(positions[i]), rotations[i]), motion)
+        };
+        // A thread only for a share worth its start (tens of µs): about 3 ns per triangle
+        // and pose, at least ~0.2 ms each.
+        let work = n as f64 * self.hull.inner.triangles().len() as f64 * 3e-9;
+        let threads = threads.min(n).min((work / 2e-4) as usize).max(1);
+        let mut force = vec![Vector3::zeros(); n];
+        let mut torque = vec![Vector3::zeros(); n];
+        let hull = &self.hull;
+        let scratch = &mut *self.scratch;
+        let result: Result<(), (usize, hull_core::StepError)> = py.detach(|| {
+            let chunk = n.div_ceil(threads);
+            let run =
+                |scratch: &mut Scratch<f64>, start: usize, force: &mut [Vector3<f64>], torque: &mut [Vector3<f64>]| {
+                    for (k, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
+                        let (at, motion) = pose(start + k);
+                        let out = step_on(scratch, hull, water, at, &motion, false).map_err(|e| (start + k, e))?;
+                        (*f, *t) = (out.force, out.torque);
+                    }
+                    Ok(())
                 };
-                let pose = Isometry3::from_parts(Translation3::from(positions[i]), rotations[i]);
-                let f = self.step(water, pose, &mi, false).map_err(|e| (i, e))?;
-                out.extend_from_slice(f.force.as_slice());
-                torques.extend_from_slice(f.torque.as_slice());
+            if threads == 1 {
+                return run(scratch, 0, &mut force, &mut torque);
             }
-            out.extend(torques);
-            Ok(out)
+            std::thread::scope(|scope| {
+                let mut parts = force.chunks_mut(chunk).zip(torque.chunks_mut(chunk)).enumerate();
+                let first = parts.next();
+                let others: Vec<_> = parts
+                    .map(|(i, (f, t))| {
+                        let run = &run;
+                        scope.spawn(move || run(&mut hull.scratch(), i * chunk, f, t))
+                    })
+                    .collect();
+                // The caller's thread takes the first share on the solver's own scratch.
+                let mine = first.map_or(Ok(()), |(_, (f, t))| run(scratch, 0, f, t));
+                // The lowest failing pose, as one thread would report.
+                let mut outcome = mine;
+                for handle in others {
+                    // The step does not panic (fuzzed); if it did, the panic goes on to Python.
+                    let theirs = handle.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                    if let (Ok(()), Err(e)) = (&outcome, theirs) {
+                        outcome = Err(e);
+                    }
+                }
+                outcome
+            })
         });
-        let flat = result.map_err(|(i, e)| crate::errors::StepError::new_err(format!("pose {i}: {}", step(e))))?;
-        let (f, t) = flat.split_at(3 * n);
-        Ok((f.to_pyarray(py).reshape(vec![n, 3])?, t.to_pyarray(py).reshape(vec![n, 3])?))
+        result.map_err(|(i, e)| crate::errors::StepError::new_err(format!("pose {i}: {}", step(e))))?;
+        let flat = |v: &[Vector3<f64>]| -> Vec<f64> { v.iter().flat_map(|v| [v.x, v.y, v.z]).collect() };
+        Ok(Batch {
+            force: flat(&force).to_pyarray(py).reshape(vec![n, 3])?.unbind(),
+            torque: flat(&torque).to_pyarray(py).reshape(vec![n, 3])?.unbind(),
+        })
     }
 
     /// The hull.
@@ -558,8 +830,8 @@ pub fn compute(
             argument(format!("hull: expected hull.Hull, got {kind}"))
         }
     })?;
-    let mut solver = Solver::py_new(hull.borrow());
-    solver.compute(
+    // On a spare scratch of the hull's: building one per call would cost tens of poses.
+    Solver::py_new(hull.borrow()).compute(
         py,
         water,
         position,

@@ -22,6 +22,7 @@ from ._hull import (
     FORCE_KINDS,
     AiryWaves,
     ArgumentError,
+    Batch,
     Body,
     FlatWater,
     Forces,
@@ -49,6 +50,7 @@ __all__ = [
     "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
+    "Batch",
     "Body",
     "Equilibrium",
     "FlatWater",
@@ -109,10 +111,22 @@ def _multiply(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDA
     )
 
 
+def _matrix(q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """The rotation matrix of the unit quaternion `q` `(x, y, z, w)`."""
+    x, y, z, w = (float(c) for c in q)
+    return np.array(
+        [
+            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
+            [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
+            [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+        ]
+    )
+
+
 def _rotate(q: npt.NDArray[np.float64], v: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """`v` (a vector or rows of them) turned by the unit quaternion `q` `(x, y, z, w)`."""
-    u, w = q[:3], q[3]
-    return np.asarray(v + 2.0 * np.cross(u, np.cross(u, v) + w * v), dtype=np.float64)
+    # A matrix product: numpy's cross products cost more than a pose's step here.
+    return np.asarray(np.asarray(v, dtype=np.float64) @ _matrix(q).T, dtype=np.float64)
 
 
 def _reals(value: Any, name: str, what: str = "real numbers") -> npt.NDArray[np.float64]:
@@ -211,8 +225,15 @@ class Equilibrium:
 def _pose(
     y: float, heel: float, trim: float, com: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    q = _multiply(_quaternion(np.array([1.0, 0.0, 0.0]), heel), _quaternion(np.array([0.0, 0.0, 1.0]), trim))
-    position = np.array([0.0, y, 0.0]) - _rotate(q, com)
+    # The heel about x, then the trim about z, in floats (numpy on four numbers costs more
+    # than the arithmetic): q = (sin a, 0, 0, cos a) (0, 0, sin b, cos b).
+    sa, ca, sb, cb = math.sin(0.5 * heel), math.cos(0.5 * heel), math.sin(0.5 * trim), math.cos(0.5 * trim)
+    x, yq, z, w = sa * cb, -sa * sb, ca * sb, ca * cb
+    q = np.array([x, yq, z, w])
+    a, b, c = (float(e) for e in com)
+    tx, ty, tz = yq * c - z * b + w * a, z * a - x * c + w * b, x * b - yq * a + w * c
+    turned = (a + 2.0 * (yq * tz - z * ty), b + 2.0 * (z * tx - x * tz), c + 2.0 * (x * ty - yq * tx))
+    position = np.array([-turned[0], y - turned[1], -turned[2]])
     return position, q
 
 
@@ -231,26 +252,34 @@ class _Waterplane:
 
 
 def _waterplane(forces: Forces, x0: float, z0: float) -> _Waterplane:
-    # Green's theorem over the closed waterline, each segment's term `x1 z2 − x2 z1`; the
-    # cut orients every segment alike, so the signs are flipped together to a positive area.
-    seg = np.asarray(forces.waterline)
-    if seg.size == 0:
-        return _Waterplane(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    x1, z1, x2, z2 = seg[:, 0, 0] - x0, seg[:, 0, 2] - z0, seg[:, 1, 0] - x0, seg[:, 1, 2] - z0
-    c = x1 * z2 - x2 * z1
-    a = float(np.sum(c)) / 2.0
-    sign = -1.0 if a < 0.0 else 1.0
-    return _Waterplane(
-        a=sign * a,
-        sx=sign * float(np.sum(c * (x1 + x2))) / 6.0,
-        sz=sign * float(np.sum(c * (z1 + z2))) / 6.0,
-        ixx=sign * float(np.sum(c * (x1 * x1 + x1 * x2 + x2 * x2))) / 12.0,
-        izz=sign * float(np.sum(c * (z1 * z1 + z1 * z2 + z2 * z2))) / 12.0,
-        ixz=sign * float(np.sum(c * (2.0 * x1 * z1 + x1 * z2 + x2 * z1 + 2.0 * x2 * z2))) / 24.0,
-    )
+    # Green's theorem over the closed waterline (in Rust: a few numpy calls on a few hundred
+    # segments cost more than the pose).
+    return _Waterplane(*forces._waterplane_moments(x0, z0))
 
 
-def _stiffness(forces: Forces, y: float, heel: float, rho_g: float) -> npt.NDArray[np.float64]:
+def _inverse(m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """The inverse of a 3 × 3 matrix by its cofactors (a tenth of ``np.linalg.inv``'s call),
+    the pseudo-inverse when it is singular or nearly."""
+    (a, b, c), (d, e, f), (g, h, i) = m.tolist()
+    cofactors = [
+        e * i - f * h, c * h - b * i, b * f - c * e,
+        f * g - d * i, a * i - c * g, c * d - a * f,
+        d * h - e * g, b * g - a * h, a * e - b * d,
+    ]  # fmt: skip
+    det = a * cofactors[0] + b * cofactors[3] + c * cofactors[6]
+    scale = max(abs(v) for v in (a, b, c, d, e, f, g, h, i))
+    if not math.isfinite(det) or abs(det) <= 1e-12 * scale**3:
+        return np.asarray(np.linalg.pinv(m))
+    return np.asarray(np.array(cofactors).reshape(3, 3) / det, dtype=np.float64)
+
+
+def _volume_moment(forces: Forces, y: float) -> float:
+    """``M_y = V (B_y − y)``, the submerged volume's vertical moment about the centre of mass at
+    height ``y``, m⁴ (it reads every submerged piece: the costliest part of the stiffness)."""
+    return forces.displaced_volume * (float(forces.center_of_buoyancy[1]) - y)
+
+
+def _stiffness(forces: Forces, y: float, heel: float, rho_g: float, my: Optional[float] = None) -> npt.NDArray[np.float64]:
     """The hydrostatic stiffness of a pose of :func:`_pose` (centre of mass at ``(0, y, 0)``):
     the derivatives of the vertical force and of the torques about x and z (about the centre
     of mass) with respect to ``(y, heel, trim)``, exact in still water.
@@ -267,11 +296,15 @@ def _stiffness(forces: Forces, y: float, heel: float, rho_g: float) -> npt.NDArr
 
     (upright and symmetric, ``∂τ_x/∂α = −ρ g V GM``). The heel turns about world x; the trim,
     after the heel, about ``(0, −sin φ, cos φ)``, whose vertical part, a yaw ``β``, turns the
-    torque with the body: ``∂τ/∂β = ŷ × τ = (τ_z, 0, −τ_x)``.
+    torque with the body: ``∂τ/∂β = ŷ × τ = (τ_z, 0, −τ_x)``. ``my`` is ``M_y`` if known
+    (:func:`_volume_moment`).
     """
     w = _waterplane(forces, 0.0, 0.0)
     # The torques' rows by (heave, α, γ), before the trim's turn and yaw.
-    my = forces.displaced_volume * (float(forces.center_of_buoyancy[1]) - y) if w.a > 0.0 else 0.0
+    if w.a <= 0.0:
+        my = 0.0
+    elif my is None:
+        my = _volume_moment(forces, y)
     by_rotation = np.array(
         [
             [-w.a, w.sz, -w.sx],
@@ -375,26 +408,50 @@ def equilibrium(
 
     x = np.array([0.0, math.radians(heel), math.radians(trim)])
     # The height first, at the starting heel and trim, to a loose tolerance.
-    x[0], f = _float_height(lambda y: poses.at(*_pose(y, x[1], x[2], com)), weight, rho_g, 0.0, 0.25 * size, 1e-3)
+    x[0], f = _float_height(lambda y: poses.at(*_pose(y, x[1], x[2], com)), weight, rho_g, 0.0, 0.25 * size, 3e-2)
     r = scaled(f)
     converged = False
+
+    def size_of(d: npt.NDArray[np.float64]) -> float:
+        # A change of pose: the height in hull sizes, the angles in radians.
+        return float(max(abs(d[0]) / size, abs(d[1]), abs(d[2])))
+
+    moment: Optional[tuple[npt.NDArray[np.float64], float]] = None
     for _ in range(max_iterations):
         if np.max(np.abs(r)) < tolerance:
             converged = True
             break
-        jacobian = _stiffness(f, x[0], x[1], rho_g) / scale[:, None]
-        try:
-            delta = np.linalg.solve(jacobian, -r)
-        except np.linalg.LinAlgError:
-            delta = np.linalg.lstsq(jacobian, -r, rcond=None)[0]
-        # Damped step: halve until the residual shrinks.
+        # M_y, which reads every piece, changes with the pose slowly: within 1 % of the size
+        # and 0.01 rad of where it was read, the Jacobian keeps it (the last, short steps).
+        if moment is None or size_of(x - moment[0]) >= 1e-2:
+            moment = (x.copy(), _volume_moment(f, x[0]))
+        jacobian = _stiffness(f, x[0], x[1], rho_g, moment[1]) / scale[:, None]
+
+        inverse = _inverse(jacobian)
+
+        def newton(residual: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+            return np.asarray(inverse @ -residual)
+
+        delta = newton(r)
+        # A trust region: at most a quarter of the size in height and half a radian in each
+        # angle per iteration (a nearly neutral Jacobian, as a sphere's, asks for turns of
+        # whole revolutions).
+        reach = max(abs(delta[0]) / (0.25 * size), abs(delta[1]) / 0.5, abs(delta[2]) / 0.5)
+        if reach > 1.0:
+            delta = delta / reach
+        # Damped step, judged by Deuflhard's natural monotonicity test: the trial's Newton
+        # correction under the same Jacobian must be shorter than this step's. (The residual's
+        # own size mixes a force and torques: a step from a heel of 30° that leaves a small
+        # excess of buoyancy looks worse by it than the heeled start, and was cut to a quarter
+        # every time.)
         step = 1.0
         while True:
             trial_r, trial_f = residual(x + step * delta)
-            if np.max(np.abs(trial_r)) < np.max(np.abs(r)) or step <= 1e-4:
+            better = np.max(np.abs(trial_r)) < np.max(np.abs(r))
+            if better or size_of(newton(trial_r)) < size_of(step * delta) or step <= 1e-4:
                 break
             step *= 0.5
-        if np.max(np.abs(trial_r)) >= np.max(np.abs(r)):
+        if not better and size_of(newton(trial_r)) >= size_of(step * delta):
             break  # no step helps: the best pose found
         x, r, f = x + step * delta, trial_r, trial_f
     else:
@@ -607,7 +664,11 @@ def radiation_from_capytaine(
 
 
 def _lowest_point_depth(hull: Hull, position: npt.NDArray[np.float64], q: npt.NDArray[np.float64], water: Water) -> float:
-    world = _rotate(q, np.asarray(hull.vertices, dtype=np.float64)) + position
+    vertices = np.asarray(hull.vertices, dtype=np.float64)
+    if isinstance(water, FlatWater):
+        # The heights alone: one row of the rotation.
+        return float(water.level - position[1] - np.min(vertices @ _matrix(q)[1]))
+    world = _rotate(q, vertices) + position
     eta = np.asarray(water.height(world[:, 0], world[:, 2]))
     return float(np.max(eta - world[:, 1]))
 

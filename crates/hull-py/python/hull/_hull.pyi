@@ -1,7 +1,7 @@
 """The compiled core of hull (Rust: hull-core and hull-rapier). Import from ``hull``."""
 
 import os
-from typing import Any, Literal, Optional, Sequence, Union, final
+from typing import Any, Iterator, Literal, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -10,6 +10,7 @@ __all__ = [
     "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
+    "Batch",
     "Body",
     "FlatWater",
     "Forces",
@@ -366,7 +367,11 @@ class Wrench:
 
 @final
 class Forces:
-    """The result of one step."""
+    """The result of one step. From ``compute``/``Solver.compute`` the submerged pieces are kept
+    as the step left them and turned to arrays when ``submerged_triangles``,
+    ``submerged_depths``, ``waterline``, ``displaced_volume`` or ``center_of_buoyancy`` is
+    first read (a loop reading the forces alone does not pay for them); they stay this
+    pose's whatever is computed after."""
 
     @property
     def force(self) -> _Array:
@@ -403,6 +408,22 @@ class Forces:
     @property
     def waterline(self) -> _Array:
         """``(s, 2, 3)`` segments, world, m. ``StepError`` for a body that keeps no pieces."""
+    def _waterplane_moments(self, x0: float, z0: float) -> tuple[float, float, float, float, float, float]:
+        """The waterplane's ``(A, Sx, Sz, Ixx, Izz, Ixz)`` about ``(x0, z0)``, m^2 to m^4 (for the analysis)."""
+
+@final
+class Batch:
+    """``Solver.compute_batch``'s result; unpacks as ``force, torque``."""
+
+    @property
+    def force(self) -> _Array:
+        """Forces, world frame, N, ``(N, 3)``."""
+    @property
+    def torque(self) -> _Array:
+        """Torques about the centre of mass, world frame, N m, ``(N, 3)``."""
+    def __len__(self) -> int: ...
+    def __getitem__(self, key: int, /) -> _Array: ...
+    def __iter__(self) -> Iterator[_Array]: ...
 
 @final
 class Solver:
@@ -423,7 +444,8 @@ class Solver:
         dt: Optional[float] = None,
         mass: Optional[float] = None,
     ) -> Forces:
-        """The forces at one pose (see ``compute``); slamming acts when ``dt`` is given."""
+        """The forces at one pose (see ``compute``); slamming acts when ``dt`` is given. About 1.4x
+        a pose of ``compute_batch`` on one thread; the pieces cost only when read."""
     def compute_batch(
         self,
         water: _Water,
@@ -435,8 +457,11 @@ class Solver:
         center_of_mass: Optional[_ArrayLike] = None,
         time: float = 0.0,
         params: Optional[Params] = None,
-    ) -> tuple[_Array, _Array]:
-        """Forces and torques ``(N, 3)`` at ``(N, 3)`` positions and ``(N, 4)`` or ``(N, 3, 3)`` rotations."""
+        threads: Optional[int] = None,
+    ) -> "Batch":
+        """Forces and torques ``(N, 3)`` at ``(N, 3)`` positions and ``(N, 4)`` or ``(N, 3, 3)`` rotations,
+        spread over ``threads`` threads (default: every core), without the GIL; the same bits
+        whatever the count."""
     @property
     def hull(self) -> Hull: ...
     def reset_history(self) -> None:
@@ -461,7 +486,8 @@ def compute(
 ) -> Forces:
     """The forces on ``hull`` in ``water`` at one pose: ``position`` (m) and ``rotation`` (a
     scalar-last unit quaternion or a 3x3 matrix) map the body frame to the world;
-    ``center_of_mass`` is in the body frame (default: the hull's centroid)."""
+    ``center_of_mass`` is in the body frame (default: the hull's centroid). Runs on buffers
+    the hull keeps between calls, so a call costs about what ``Solver.compute`` does."""
 
 @final
 class Body:
