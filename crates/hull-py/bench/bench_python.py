@@ -146,8 +146,8 @@ def analysis() -> list[tuple[str, int, float]]:
     batched = min(per_call(lambda: solver.compute_batch(hull.FlatWater(), positions, quats, params=hs, threads=1), 1) for _ in range(3)) / poses
     rows = [("compute_batch, Wigley, hydrostatics, per pose", n, batched)]
     for label, heel in [("upright", 0.0), ("from 30°", 30.0)]:
-        eq = hull.equilibrium(h, mass, com, heel=heel)
-        t = min(per_call(lambda: hull.equilibrium(h, mass, com, heel=heel), 3) for _ in range(3))
+        eq = hull.equilibrium(h, mass, com, heel_deg=heel)
+        t = min(per_call(lambda: hull.equilibrium(h, mass, com, heel_deg=heel), 3) for _ in range(3))
         rows.append((f"equilibrium, Wigley, {label}: {eq.poses} poses, {t / batched:.0f} batched", n, t))
     angles = np.arange(0.0, 91.0, 5.0)
     t = min(per_call(lambda: hull.gz_curve(h, mass, com, angles), 1) for _ in range(3))

@@ -124,7 +124,10 @@ fn quaternion(c: &[f64], name: &str) -> PyResult<UnitQuaternion<f64>> {
     let q = Quaternion::new(c[3], c[0], c[1], c[2]);
     let norm = q.norm();
     if (norm - 1.0).abs() > ROTATION_TOLERANCE {
-        return Err(argument(format!("{name}: expected a unit quaternion (x, y, z, w), its norm is {norm}")));
+        return Err(argument(format!(
+            "{name}: expected a unit quaternion in the order (x, y, z, w), scalar last as scipy's \
+             Rotation.as_quat() gives it; its norm is {norm} (normalise it, or check the order)"
+        )));
     }
     Ok(UnitQuaternion::from_quaternion(q))
 }
@@ -138,8 +141,29 @@ fn matrix(c: &[f64], name: &str) -> PyResult<UnitQuaternion<f64>> {
     Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m)))
 }
 
-/// A rotation: a scalar-last unit quaternion `(x, y, z, w)` or a 3×3 rotation matrix.
+/// A `scipy.spatial.transform.Rotation` as its matrices (`(3, 3)` or `(n, 3, 3)`), `None` for
+/// anything else. The matrices, not `as_quat()`, whose order scipy lets the caller choose.
+fn scipy_rotation<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let module: String = obj.get_type().getattr("__module__").and_then(|m| m.extract()).unwrap_or_default();
+    if !module.starts_with("scipy.spatial.transform") || !obj.hasattr("as_matrix")? {
+        return Ok(None);
+    }
+    obj.call_method0("as_matrix").map(Some)
+}
+
+/// A rotation: a scalar-last unit quaternion `(x, y, z, w)`, a 3×3 rotation matrix or a
+/// single `scipy.spatial.transform.Rotation`.
 pub fn rotation(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<UnitQuaternion<f64>> {
+    if let Some(matrices) = scipy_rotation(obj)? {
+        let (data, shape) = floats(&matrices, name)?;
+        return match shape.as_slice() {
+            [3, 3] => matrix(&data, name),
+            _ => Err(argument(format!(
+                "{name}: expected one rotation, got a scipy Rotation of {} (index it: rotation[i])",
+                shape.first().copied().unwrap_or(0)
+            ))),
+        };
+    }
     let (data, shape) = floats(obj, name)?;
     match shape.as_slice() {
         [4] => quaternion(&data, name),
@@ -151,9 +175,10 @@ pub fn rotation(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<UnitQuaternion<f
     }
 }
 
-/// `n` rotations: `(n, 4)` quaternions or `(n, 3, 3)` matrices.
+/// `n` rotations: `(n, 4)` quaternions, `(n, 3, 3)` matrices or a scipy `Rotation` of `n`.
 pub fn rotations(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<UnitQuaternion<f64>>> {
-    let (data, shape) = floats(obj, name)?;
+    let matrices = scipy_rotation(obj)?;
+    let (data, shape) = floats(matrices.as_ref().unwrap_or(obj), name)?;
     match shape.as_slice() {
         [m, 4] if *m == n => {
             data.chunks_exact(4).enumerate().map(|(i, c)| quaternion(c, &format!("{name}[{i}]"))).collect()

@@ -8,7 +8,7 @@ use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 
 use crate::arrays::{points, scalar, to_numpy, triangles};
-use crate::errors::{argument, mesh};
+use crate::errors::{HullWarning, argument, mesh};
 
 /// A hull: `(n, 3)` vertices (m, body frame, Y up) and `(m, 3)` counter-clockwise triangles.
 #[pyclass(module = "hull._hull", frozen, name = "Hull")]
@@ -136,12 +136,102 @@ fn rows<'py>(py: Python<'py>, data: Vec<f64>, n: usize, width: usize) -> PyResul
     data.to_pyarray(py).reshape(vec![n, width])
 }
 
+/// Which axis of a mesh is up: hull's own Y, or the Z of CAD and naval files.
+#[derive(Clone, Copy, PartialEq)]
+pub enum Up {
+    Y,
+    Z,
+}
+
+/// `up=`: `"y"`, `"z"`, or None (Y, and a warning for a hull taller than it is long).
+fn up_axis(up: Option<&str>) -> PyResult<Option<Up>> {
+    match up {
+        None => Ok(None),
+        Some("y" | "Y") => Ok(Some(Up::Y)),
+        Some("z" | "Z") => Ok(Some(Up::Z)),
+        Some(other) => Err(argument(format!(
+            "up: expected \"y\" (hull's axes: x forward, y up) or \"z\" (CAD and naval files: x forward, z up), got {other:?}"
+        ))),
+    }
+}
+
+/// How a constructor takes its mesh: the up axis and whether to flip an inside-out one.
+#[derive(Clone, Copy)]
+struct Reading {
+    up: Option<Up>,
+    fix_normals: bool,
+}
+
+impl PyHull {
+    /// A hull from a mesh as read: turned to Y up, an inside-out closed mesh flipped with
+    /// `fix_normals` and refused without, an open one kept with a `HullWarning`, and a
+    /// warning for a hull taller than it is long when the up axis was not given.
+    fn read(py: Python<'_>, mut vertices: Vec<Point3<f64>>, mut tris: Vec<[u32; 3]>, how: Reading) -> PyResult<Self> {
+        if how.up == Some(Up::Z) {
+            // (x, y, z) Z-up to (x, z, −y) Y-up: a proper rotation (−90° about x).
+            for p in &mut vertices {
+                *p = Point3::new(p.x, p.z, -p.y);
+            }
+        }
+        let mut hull = Self::from_parts(vertices.clone(), tris.clone())?;
+        let volume = hull.inner.properties().volume;
+        if hull.closed.is_ok() && volume < 0.0 {
+            if !how.fix_normals {
+                return Err(crate::errors::MeshError::new_err(format!(
+                    "Hull: the mesh is closed but inside out (signed volume {volume:.6} m³: its triangles wind \
+                     clockwise seen from outside, so the water would push it down); pass fix_normals=True to flip them"
+                )));
+            }
+            for t in &mut tris {
+                t.swap(1, 2);
+            }
+            hull = Self::from_parts(vertices, tris)?;
+        }
+        if let Err(e) = hull.closed {
+            let (what, advice) = match e {
+                hull_core::MeshError::InconsistentOrientation { .. } => (
+                    "not consistently wound",
+                    "Hull.from_trimesh(mesh, fix_normals=True) or Hull.load(path, fix_normals=True) mends it",
+                ),
+                _ => (
+                    "open",
+                    "kept as it is: pressure acts on the triangles there are, right for a hull open at its deck \
+                     while the water stays below the opening",
+                ),
+            };
+            let message = format!("Hull: the mesh is {what} ({e}); {advice}. Hull.check() raises this as an error");
+            PyErr::warn(py, &py.get_type::<HullWarning>(), &std::ffi::CString::new(message).unwrap_or_default(), 1)?;
+        }
+        let (lo, hi) = (hull.inner.properties().bounds_min, hull.inner.properties().bounds_max);
+        let extent = hi - lo;
+        if how.up.is_none() && extent.y > extent.x.max(extent.z) {
+            let message = format!(
+                "Hull: the mesh is taller ({:.3} m in y) than it is long or wide; hull's axes are Y-up. If the mesh is \
+                 Z-up (CAD and naval files usually are), pass up=\"z\"; for a tall body (a spar, a buoy) pass \
+                 up=\"y\" to say so",
+                extent.y
+            );
+            PyErr::warn(py, &py.get_type::<HullWarning>(), &std::ffi::CString::new(message).unwrap_or_default(), 1)?;
+        }
+        Ok(hull)
+    }
+}
+
 #[pymethods]
 impl PyHull {
     #[new]
     // Both are required; a missing `triangles` is caught here to point to `from_trimesh`.
-    #[pyo3(signature = (vertices, triangles = None), text_signature = "(vertices, triangles)")]
-    fn py_new(vertices: &Bound<'_, PyAny>, triangles: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    #[pyo3(
+        signature = (vertices, triangles = None, *, up = None, fix_normals = false),
+        text_signature = "(vertices, triangles, *, up=None, fix_normals=False)"
+    )]
+    fn py_new(
+        py: Python<'_>,
+        vertices: &Bound<'_, PyAny>,
+        triangles: Option<&Bound<'_, PyAny>>,
+        up: Option<&str>,
+        fix_normals: bool,
+    ) -> PyResult<Self> {
         let Some(triangles) = triangles.filter(|t| !t.is_none()) else {
             // A mesh object where the arrays were expected: name the constructor that takes it.
             let mesh = vertices.hasattr("faces")? && vertices.hasattr("vertices")?;
@@ -152,10 +242,10 @@ impl PyHull {
                 }
             }));
         };
-        Self::from_parts(points(vertices, "vertices")?, crate::arrays::triangles(triangles, "triangles")?)
+        let how = Reading { up: up_axis(up)?, fix_normals };
+        Self::read(py, points(vertices, "vertices")?, crate::arrays::triangles(triangles, "triangles")?, how)
     }
 
-    /// A hull from a `trimesh.Trimesh` (its `vertices` and `faces`).
     /// The Wigley hull `η = (1 − (2x/L)²)(1 − (y/T)²)` (half-breadth `B/2 · η` below the
     /// waterline, vertical sides above it up to `freeboard`, a flat deck), `length` along x,
     /// `beam` along z, `draft` and `freeboard` in m, the design waterline at `y = 0`, with
@@ -175,18 +265,40 @@ impl PyHull {
         Self::from_parts(inner.vertices().to_vec(), inner.triangles().to_vec())
     }
 
+    /// A hull from a `trimesh.Trimesh` (its `vertices` and `faces`); with `fix_normals`
+    /// trimesh's `repair.fix_normals` mends a copy's winding first.
     #[staticmethod]
-    fn from_trimesh(mesh: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let vertices =
-            mesh.getattr("vertices").map_err(|_| argument("mesh: expected a trimesh.Trimesh (no `vertices`)"))?;
-        let faces = mesh.getattr("faces").map_err(|_| argument("mesh: expected a trimesh.Trimesh (no `faces`)"))?;
-        Self::from_parts(points(&vertices, "mesh.vertices")?, triangles(&faces, "mesh.faces")?)
+    #[pyo3(signature = (mesh, *, up = None, fix_normals = false))]
+    fn from_trimesh(py: Python<'_>, mesh: &Bound<'_, PyAny>, up: Option<&str>, fix_normals: bool) -> PyResult<Self> {
+        let how = Reading { up: up_axis(up)?, fix_normals };
+        let mut mesh = mesh.clone();
+        if !(mesh.hasattr("vertices")? && mesh.hasattr("faces")?) {
+            return Err(argument("mesh: expected a trimesh.Trimesh (with `vertices` and `faces`)"));
+        }
+        if fix_normals && mesh.hasattr("copy")? {
+            if let Ok(repair) = py.import("trimesh.repair") {
+                mesh = mesh.call_method0("copy")?;
+                repair.call_method1("fix_normals", (&mesh,))?;
+            }
+        }
+        let vertices = mesh.getattr("vertices")?;
+        let faces = mesh.getattr("faces")?;
+        Self::read(py, points(&vertices, "mesh.vertices")?, triangles(&faces, "mesh.faces")?, how)
     }
 
     /// A hull from an STL, OBJ, PLY or other mesh file, read with trimesh (install
     /// `hull[mesh]`). Vertices are merged as trimesh loads them.
     #[staticmethod]
-    fn load(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (path, *, up = None, fix_normals = false))]
+    fn load(py: Python<'_>, path: &Bound<'_, PyAny>, up: Option<&str>, fix_normals: bool) -> PyResult<Self> {
+        up_axis(up)?;
+        let os = py.import("os")?;
+        let text: String = os.call_method1("fspath", (path,)).and_then(|p| p.str()).map(|p| p.to_string()).map_err(|_| {
+            argument(format!("path: expected a str or os.PathLike, got {}", path.get_type().name().map_or("?".into(), |n| n.to_string())))
+        })?;
+        if !std::path::Path::new(&text).is_file() {
+            return Err(crate::errors::file_not_found(py, &text));
+        }
         let trimesh = py
             .import("trimesh")
             .map_err(|_| argument("Hull.load needs trimesh: pip install 'hull[mesh]' (or trimesh)"))?;
@@ -194,8 +306,8 @@ impl PyHull {
         kwargs.set_item("force", "mesh")?;
         let loaded = trimesh
             .call_method("load", (path,), Some(&kwargs))
-            .map_err(|e| crate::errors::MeshError::new_err(format!("could not read {path}: {e}")))?;
-        Self::from_trimesh(&loaded)
+            .map_err(|e| crate::errors::MeshError::new_err(format!("could not read {text}: {e}")))?;
+        Self::from_trimesh(py, &loaded, up, fix_normals)
     }
 
     /// Vertices, `(n, 3)` float64, m.

@@ -22,6 +22,8 @@ fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ArgumentError", py.get_type::<errors::ArgumentError>())?;
     m.add("StepError", py.get_type::<errors::StepError>())?;
     m.add("RecordError", py.get_type::<errors::RecordError>())?;
+    m.add("MeshFileNotFoundError", errors::file_not_found_class(py)?)?;
+    m.add("HullWarning", py.get_type::<errors::HullWarning>())?;
     let kinds: Vec<&str> = hull_core::ForceKind::ALL.iter().map(|k| k.name()).collect();
     m.add("FORCE_KINDS", pyo3::types::PyTuple::new(py, kinds)?)?;
     m.add_class::<hull::PyHull>()?;

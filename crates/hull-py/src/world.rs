@@ -327,7 +327,19 @@ impl World {
                     water_patch: record_water.then(WaterPatch::default),
                     arrow_scale: None,
                 };
-                Some(Recorder::create(path, options).map_err(crate::errors::record)?)
+                // The folder first: the recorder's own error names no path.
+                let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+                if let Some(folder) = folder.filter(|f| !f.is_dir()) {
+                    return Err(crate::errors::RecordError::new_err(format!(
+                        "record: cannot write {}: the folder {} does not exist (create it first, e.g. os.makedirs)",
+                        path.display(),
+                        folder.display()
+                    )));
+                }
+                let shown = path.display().to_string();
+                Some(Recorder::create(path, options).map_err(|e| {
+                    crate::errors::RecordError::new_err(format!("record: cannot write {shown}: {e}"))
+                })?)
             }
             None => None,
         };

@@ -20,7 +20,7 @@ def test_box_equilibrium_is_archimedes(s: float) -> None:
     mass = s * RHO * h.volume
     eq = hull.equilibrium(h, mass, None)
     assert eq.draft == pytest.approx(s * 1.0, rel=1e-9)
-    assert abs(eq.heel) < 1e-6 and abs(eq.trim) < 1e-6
+    assert abs(eq.heel_deg) < 1e-6 and abs(eq.trim_deg) < 1e-6
     assert np.max(np.abs(eq.force)) < 1e-6 * mass * 9.81
 
 
@@ -133,7 +133,7 @@ def test_equilibrium_costs_at_most_fifty_poses(case: str, counting: type[_Counti
     make, fraction, com, heel, trim = EQUILIBRIA[case]
     h = make()
     mass = fraction * RHO * h.volume
-    eq = hull.equilibrium(h, mass, com, heel=heel, trim=trim)
+    eq = hull.equilibrium(h, mass, com, heel_deg=heel, trim_deg=trim)
     assert eq.converged
     assert counting.poses == eq.poses
     assert eq.poses <= 50, f"{case}: {eq.poses} poses"
@@ -149,10 +149,10 @@ def test_equilibrium_costs_at_most_fifty_poses(case: str, counting: type[_Counti
 def test_equilibrium_says_when_it_did_not_converge() -> None:
     h = _wigley()
     mass = 0.5 * RHO * h.volume
-    eq = hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel=30.0, max_iterations=1)
+    eq = hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel_deg=30.0, max_iterations=1)
     assert not eq.converged
-    assert abs(eq.heel) > 1.0  # one damped step from 30 degrees is not yet upright
-    assert hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel=30.0).converged
+    assert abs(eq.heel_deg) > 1.0  # one damped step from 30 degrees is not yet upright
+    assert hull.equilibrium(h, mass, (0.0, -0.1, 0.0), heel_deg=30.0).converged
 
 
 def _bisected_gz(h: hull.Hull, mass: float, com: np.ndarray, angle: float) -> float:

@@ -39,7 +39,8 @@ def test_hull_errors(vertices: object, triangles: object, error: type, message: 
 
 
 def test_check_names_the_open_edge() -> None:
-    h = hull.Hull(VERTS, TRI)
+    with pytest.warns(hull.HullWarning, match="open"):
+        h = hull.Hull(VERTS, TRI)
     assert not h.is_closed
     with pytest.raises(hull.MeshError, match="not closed: edge"):
         h.check()
@@ -194,7 +195,7 @@ def test_plotting_without_matplotlib_says_how_to_install_it(monkeypatch: pytest.
     # A None entry makes `import matplotlib.pyplot` raise ImportError.
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
-    curve = hull.GZCurve(heel=np.array([0.0, 10.0]), gz=np.array([0.0, 0.1]))
+    curve = hull.GZCurve(heel_deg=np.array([0.0, 10.0]), gz=np.array([0.0, 0.1]))
     with pytest.raises(hull.MissingExtraError, match=r'pip install "\./crates/hull-py\[plot\]"') as caught:
         curve.plot()
     assert isinstance(caught.value, ImportError) and caught.value.name == "matplotlib"

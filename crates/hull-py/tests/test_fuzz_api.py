@@ -106,7 +106,7 @@ CALLS: dict[str, tuple[Callable[..., Any], list[str]]] = {
     "hydrostatics": (lambda d: hull.hydrostatics(box(), d), ["float"]),
     "gz_curve": (lambda m, c, a, x: hull.gz_curve(box(), m, c, a, axis=x), ["float", "array", "array", "array"]),
     "equilibrium(heel, trim, tolerance, iterations)": (
-        lambda h, t, tol, n: hull.equilibrium(box(), 900.0, None, heel=h, trim=t, tolerance=tol, max_iterations=n),
+        lambda h, t, tol, n: hull.equilibrium(box(), 900.0, None, heel_deg=h, trim_deg=t, tolerance=tol, max_iterations=n),
         ["float", "float", "float", "int"],
     ),
 }

@@ -35,7 +35,7 @@ def test_integer_and_overflow_arguments_are_hull_errors(box_hull: hull.Hull) -> 
     with pytest.raises(hull.ArgumentError, match="tolerance"):
         hull.equilibrium(box_hull, 100.0, tolerance=float("nan"))
     with pytest.raises(hull.ArgumentError, match="heel"):
-        hull.equilibrium(box_hull, 100.0, heel=float("inf"))
+        hull.equilibrium(box_hull, 100.0, heel_deg=float("inf"))
 
 
 def test_analysis_helpers_refuse_what_they_cannot_solve(box_hull: hull.Hull) -> None:
@@ -48,5 +48,5 @@ def test_analysis_helpers_refuse_what_they_cannot_solve(box_hull: hull.Hull) -> 
             hull.gz_curve(box_hull, mass, None, [0.0, 10.0])
     with pytest.raises(hull.ArgumentError, match="center_of_mass: expected 3 real numbers, got dtype complex"):
         hull.equilibrium(box_hull, 100.0, [0.0, 1j, 0.0])
-    with pytest.raises(hull.ArgumentError, match="heel_degrees: expected real numbers"):
+    with pytest.raises(hull.ArgumentError, match="heel_deg: expected real numbers"):
         hull.gz_curve(box_hull, 100.0, None, [0.0, 1j])

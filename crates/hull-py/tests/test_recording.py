@@ -83,9 +83,36 @@ def test_bad_recording_arguments_raise_hull_errors(tmp_path: Path) -> None:
         world.run(0.1, record=tmp_path / "a.mcap", record_every=0)
     with pytest.raises(hull.ArgumentError, match="record must be a path"):
         world.run(0.1, record=3)  # type: ignore[arg-type]
-    with pytest.raises(hull.RecordError):
-        world.run(0.1, record=tmp_path / "missing" / "dir" / "a.mcap")
+    missing = tmp_path / "missing" / "dir"
+    with pytest.raises(hull.RecordError, match="folder .*missing.dir does not exist") as e:
+        world.run(0.1, record=missing / "a.mcap")
+    assert str(missing / "a.mcap") in str(e.value)
+    with pytest.raises(hull.RecordError, match="cannot write .*dir.mcap"):
+        (tmp_path / "dir.mcap").mkdir()
+        world.run(0.1, record=tmp_path / "dir.mcap")
     assert issubclass(hull.RecordError, hull.HullError)
+
+
+def test_the_first_recorded_step_is_about_the_centre_of_mass(tmp_path: Path) -> None:
+    # At t = 1/60 s the torque and the recorded centre of mass are about the body's centre of
+    # mass, not its origin (rapier folds a body's mass in at its first step; the adapter must
+    # not read it before).
+    world = hull.World()
+    box = hull.Hull.from_trimesh(trimesh.creation.box(extents=(2.0, 1.0, 3.0)))
+    com = (0.4, -0.2, 0.3)
+    hs = hull.Params.hydrostatics_only()
+    body = world.add_body(box, 1200.0, center_of_mass=com, params=hs)
+    path = tmp_path / "first.mcap"
+    world.run(world.dt, record=path, record_water=False)
+    reference = hull.compute(box, hull.FlatWater(), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), center_of_mass=com, params=hs)
+    f = body.forces
+    np.testing.assert_allclose(f.center_of_mass, com, atol=1e-6)
+    np.testing.assert_allclose(f.torque, reference.torque, rtol=1e-5, atol=1e-2)
+    assert abs(reference.torque[0]) > 1e3  # about the origin it would be another torque
+    recorded = [m for t, _, _, _, m in read(path) if t == "/stats/body_0"]
+    assert len(recorded) == 1
+    c = recorded[0]["center_of_mass"]
+    np.testing.assert_allclose([c["x"], c["y"], c["z"]], com, atol=1e-6)
 
 
 def test_a_recording_is_readable_after_the_run(tmp_path: Path) -> None:

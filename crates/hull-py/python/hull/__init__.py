@@ -11,6 +11,7 @@ Python computes in float64.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any, Callable, Optional, Sequence, Union
 
@@ -30,7 +31,9 @@ from ._hull import (
     HeightField,
     Hull,
     HullError,
+    HullWarning,
     MeshError,
+    MeshFileNotFoundError,
     Params,
     RecordError,
     RunResult,
@@ -60,8 +63,10 @@ __all__ = [
     "HeightField",
     "Hull",
     "HullError",
+    "HullWarning",
     "Hydrostatics",
     "MeshError",
+    "MeshFileNotFoundError",
     "MissingExtraError",
     "Params",
     "RecordError",
@@ -203,9 +208,9 @@ class Equilibrium:
 
     draft: float
     """Depth of the hull's lowest point below the water, m."""
-    heel: float
+    heel_deg: float
     """Rotation about the body x axis, degrees."""
-    trim: float
+    trim_deg: float
     """Rotation about the body z axis, degrees."""
     position: npt.NDArray[np.float64]
     """Body origin, world, m."""
@@ -368,19 +373,19 @@ def equilibrium(
     center_of_mass: Optional[Vec3] = None,
     water: Optional[Water] = None,
     *,
-    heel: float = 0.0,
-    trim: float = 0.0,
+    heel_deg: float = 0.0,
+    trim_deg: float = 0.0,
     tolerance: float = 1e-10,
     max_iterations: int = 60,
 ) -> Equilibrium:
     """The floating pose at rest of ``hull`` with ``mass`` (kg) at ``center_of_mass`` (body frame;
-    default the hull's centroid), starting from ``heel`` and ``trim`` (degrees).
+    default the hull's centroid), starting from ``heel_deg`` and ``trim_deg`` (degrees).
 
     The centre of mass is kept above the world origin; the height, heel (about body x) and trim
     (about body z) are solved by Newton's method on the vertical force and the two torques,
     with the hydrostatic stiffness from the waterplane as the Jacobian (exact in still water;
     in waves an approximation that the damped steps make do with), after the same method on
-    the height alone. About ten poses for a barge, twenty for a heeled start. It finds the
+    the height alone. Two to ten poses on the tests' hulls, heeled starts included. It finds the
     equilibrium nearest the start, which need not be stable (a cube of half the water's
     density has an unstable face-up equilibrium). Raises :class:`ArgumentError` when the hull
     cannot carry the mass; when the residuals do not fall under ``tolerance`` (relative to the
@@ -389,7 +394,7 @@ def equilibrium(
     """
     hull = _check_hull(hull)
     mass = _positive(mass, "mass")
-    heel, trim = _finite(heel, "heel"), _finite(trim, "trim")
+    heel, trim = _finite(heel_deg, "heel_deg"), _finite(trim_deg, "trim_deg")
     tolerance = _positive(tolerance, "tolerance")
     max_iterations = _count(max_iterations, "max_iterations", 1, 10_000)
     com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
@@ -457,10 +462,23 @@ def equilibrium(
     else:
         converged = bool(np.max(np.abs(r)) < tolerance)
     position, q = _pose(x[0], x[1], x[2], com)
+    extent = hull.bounds[1] - hull.bounds[0]
+    for name, angle, (a, b) in [("heel", x[1], (1, 2)), ("trim", x[2], (0, 1))]:
+        # On its side: what a Z-up mesh read as Y-up does (its deck faced sideways). Not for
+        # a body as tall as it is wide across that turn (a sphere rests on its side as well).
+        turned = abs(abs(math.remainder(math.degrees(angle), 180.0)) - 90.0) < 10.0
+        if turned and abs(extent[a] - extent[b]) > 0.05 * max(extent[a], extent[b]):
+            warnings.warn(
+                f"equilibrium: the hull floats with a {name} of {math.degrees(angle):.1f} degrees, on its side; hull is "
+                "Y-up, and a Z-up mesh (CAD and naval files) read as Y-up lies like this: build it with up=\"z\" "
+                "(Hull, Hull.load, Hull.from_trimesh)",
+                HullWarning,
+                stacklevel=2,
+            )
     return Equilibrium(
         draft=_lowest_point_depth(hull, position, q, water),
-        heel=math.degrees(x[1]),
-        trim=math.degrees(x[2]),
+        heel_deg=math.degrees(x[1]),
+        trim_deg=math.degrees(x[2]),
         position=position,
         rotation=q,
         force=f.force - np.array([0.0, weight, 0.0]),
@@ -584,9 +602,9 @@ def radiation_from_capytaine(
         raise ImportError("radiation_from_capytaine needs capytaine: pip install capytaine") from e
     hull, mass, com, inertia_b, water = _radiation_inputs(hull, mass, center_of_mass, inertia, water)
     rest = equilibrium(hull, mass, com, water)
-    if abs(rest.heel) > 5.0 or abs(rest.trim) > 5.0:
+    if abs(rest.heel_deg) > 5.0 or abs(rest.trim_deg) > 5.0:
         raise ArgumentError(
-            f"hull: it floats at {rest.heel:.1f} deg of heel and {rest.trim:.1f} deg of trim; "
+            f"hull: it floats at {rest.heel_deg:.1f} deg of heel and {rest.trim_deg:.1f} deg of trim; "
             "the coefficients are for a body at rest near upright (move the centre of mass over the centre of buoyancy)"
         )
     # The hull at rest (its small heel and trim included): world = R body + position, the
@@ -677,7 +695,7 @@ def _lowest_point_depth(hull: Hull, position: npt.NDArray[np.float64], q: npt.ND
 class GZCurve:
     """A righting-lever curve (see :func:`gz_curve`)."""
 
-    heel: npt.NDArray[np.float64]
+    heel_deg: npt.NDArray[np.float64]
     """Heel angles, degrees."""
     gz: npt.NDArray[np.float64]
     """Righting lever at each angle, m (positive rights the hull)."""
@@ -691,7 +709,7 @@ def gz_curve(
     hull: Hull,
     mass: float,
     center_of_mass: Optional[Vec3],
-    heel_degrees: Union[Sequence[float], npt.NDArray[np.floating[Any]]],
+    heel_deg: Union[Sequence[float], npt.NDArray[np.floating[Any]]],
     *,
     axis: Vec3 = (1.0, 0.0, 0.0),
     water: Optional[Water] = None,
@@ -715,9 +733,9 @@ def gz_curve(
         raise ArgumentError("axis: expected a non-zero vector")
     a = a / largest
     a = a / float(np.linalg.norm(a))
-    angles = _reals(heel_degrees, "heel_degrees").reshape(-1)
+    angles = _reals(heel_deg, "heel_deg").reshape(-1)
     if not np.all(np.isfinite(angles)):
-        raise ArgumentError("heel_degrees: NaN or infinite angle")
+        raise ArgumentError("heel_deg: NaN or infinite angle")
     water = FlatWater() if water is None else water
     weight, rho_g = _afloat(hull, mass, water)
     poses = _Poses(hull, water, com)
@@ -729,7 +747,7 @@ def gz_curve(
         g_offset = _rotate(q, com)
         y, f = _float_height(lambda h: poses.at(np.array([0.0, h, 0.0]) - g_offset, q), weight, rho_g, y, 0.25 * size, 1e-12)
         gz[i] = -float(np.dot(f.torque, a)) / weight
-    return GZCurve(heel=angles, gz=gz)
+    return GZCurve(heel_deg=angles, gz=gz)
 
 
 @dataclass(frozen=True)
@@ -812,7 +830,7 @@ def plot_gz(curve: GZCurve, ax: Any = None) -> Any:
     plt = _pyplot()
     if ax is None:
         _, ax = plt.subplots()
-    ax.plot(curve.heel, curve.gz, marker="o")
+    ax.plot(curve.heel_deg, curve.gz, marker="o")
     ax.axhline(0.0, color="grey", linewidth=0.8)
     ax.set_xlabel("heel (deg)")
     ax.set_ylabel("GZ (m)")

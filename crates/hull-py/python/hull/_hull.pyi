@@ -18,7 +18,9 @@ __all__ = [
     "HeightField",
     "Hull",
     "HullError",
+    "HullWarning",
     "MeshError",
+    "MeshFileNotFoundError",
     "Params",
     "RecordError",
     "RunResult",
@@ -53,6 +55,14 @@ class StepError(HullError):
 class RecordError(HullError):
     """A recording could not be written (the message says why)."""
 
+class MeshFileNotFoundError(MeshError, FileNotFoundError):
+    """``Hull.load`` on a path with no file: a ``MeshError`` (so a ``HullError``) and a ``FileNotFoundError``."""
+
+class HullWarning(UserWarning):
+    """A hull that is allowed but likely not what was meant: open, or taller than it is long (Z-up?)."""
+
+_Up = Literal["y", "z", "Y", "Z"]
+
 @final
 class Hull:
     """A hull: ``(n, 3)`` vertices (m, body frame, Y up) and ``(m, 3)`` counter-clockwise triangles.
@@ -61,18 +71,30 @@ class Hull:
     (``MeshError`` names the offender). float64 and float32 arrays are read in place. A mesh
     object in place of the arrays is an ``ArgumentError`` that points to
     :meth:`Hull.from_trimesh`.
+
+    ``up``: the mesh's up axis. hull is Y-up; ``"z"`` turns a Z-up mesh (CAD and naval files:
+    x forward, z up) by ``(x, y, z) -> (x, z, -y)``. Left out, the mesh is taken as Y-up and a
+    hull taller than it is long warns (``HullWarning``); ``up="y"`` says it is meant.
+
+    A closed mesh wound inside out is a ``MeshError`` (the water would push it down);
+    ``fix_normals=True`` flips it (and, from trimesh, mends inconsistent winding with
+    ``trimesh.repair.fix_normals``). An open mesh is kept, with a ``HullWarning``: game hulls
+    are often open at the deck.
     """
 
-    def __new__(cls, vertices: _ArrayLike, triangles: _ArrayLike) -> "Hull": ...
+    def __new__(
+        cls, vertices: _ArrayLike, triangles: _ArrayLike, *, up: Optional[_Up] = None, fix_normals: bool = False
+    ) -> "Hull": ...
     @staticmethod
     def wigley(length: float, beam: float, draft: float, freeboard: float, nx: int = 20, ny: int = 8) -> "Hull":
         """The Wigley hull (parabolic sections and waterlines), design waterline at y = 0."""
     @staticmethod
-    def from_trimesh(mesh: Any) -> "Hull":
-        """A hull from a ``trimesh.Trimesh`` (its ``vertices`` and ``faces``)."""
+    def from_trimesh(mesh: Any, *, up: Optional[_Up] = None, fix_normals: bool = False) -> "Hull":
+        """A hull from a ``trimesh.Trimesh`` (its ``vertices`` and ``faces``); ``up`` and ``fix_normals`` as for ``Hull``."""
     @staticmethod
-    def load(path: Any) -> "Hull":
-        """A hull from an STL, OBJ, PLY or other mesh file, read with trimesh (``hull[mesh]``)."""
+    def load(path: Union[str, "os.PathLike[str]"], *, up: Optional[_Up] = None, fix_normals: bool = False) -> "Hull":
+        """A hull from an STL, OBJ, PLY or other mesh file, read with trimesh (``hull[mesh]``);
+        ``MeshFileNotFoundError`` (a ``FileNotFoundError``) when there is no file."""
     @property
     def vertices(self) -> _Array:
         """Vertices, ``(n, 3)`` float64, m."""
@@ -231,8 +253,9 @@ class Sea:
         pressure: Literal["linear", "surface"] = "linear",
         sampling: Literal["grid", "direct"] = "grid",
     ) -> "Sea":
-        """A JONSWAP sea: significant height ``hs`` (m), peak period ``tp`` (s), peak enhancement ``gamma``;
-        ``depth`` (m, None: deep water) gives the dispersion omega^2 = g k tanh(k d)."""
+        """A JONSWAP sea: significant height ``hs`` (m), peak period ``tp`` (s), peak enhancement ``gamma``,
+        mean ``direction`` of travel (rad from +X towards +Z), ``spreading`` (the cos-2s exponent, None for
+        long-crested); ``depth`` (m, None: deep water) gives the dispersion omega^2 = g k tanh(k d)."""
     @staticmethod
     def pierson_moskowitz(
         hs: float,
@@ -517,7 +540,7 @@ class Body:
     def set_throttle(self, index: int, throttle: float) -> None:
         """Throttle in ``[-1, 1]`` (full astern to full ahead); outside it is an ``ArgumentError``."""
     def add_rudder(self, position: _ArrayLike, area: float, *, aspect_ratio: float = 1.5, stall_angle: float = 0.35) -> int:
-        """A rudder of ``area`` m^2; returns its index."""
+        """A rudder of ``area`` m^2 stalling beyond ``stall_angle`` (rad); returns its index."""
     def set_rudder_angle(self, index: int, angle: float) -> None:
         """Rudder angle, rad, about the body's +Y axis, within ±π/2 (``ArgumentError`` beyond:
         most often an angle in degrees)."""
