@@ -78,15 +78,21 @@ pub fn scalar(value: f64, name: &str) -> PyResult<f64> {
 #[derive(Clone, Copy, Debug)]
 pub struct NonNegative(pub u64);
 
-impl<'a, 'py> FromPyObject<'a, 'py> for NonNegative {
-    type Error = PyErr;
-
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        obj.extract::<u64>().map(NonNegative).map_err(|_| {
-            let shown = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
-            argument(format!("expected a non-negative integer below 2^64, got {shown}"))
-        })
+/// A non-negative integer argument `name` (a count, an index, a seed): an `ArgumentError`
+/// naming it for anything else (pyo3 names only the `TypeError`s of its own extraction).
+pub fn non_negative(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<NonNegative> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(argument(format!("{name}: expected a non-negative integer, got a bool ({obj})")));
     }
+    obj.extract::<u64>().map(NonNegative).map_err(|_| {
+        let shown = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+        argument(format!("{name}: expected a non-negative integer below 2^64, got {shown}"))
+    })
+}
+
+/// `non_negative` of an optional argument, `default` when it is not given.
+pub fn non_negative_or(obj: Option<&Bound<'_, PyAny>>, name: &str, default: u64) -> PyResult<NonNegative> {
+    obj.map_or(Ok(NonNegative(default)), |o| non_negative(o, name))
 }
 
 impl NonNegative {

@@ -1,11 +1,11 @@
 //! The exception hierarchy: every error hull raises is a `hull.HullError`.
 
 use pyo3::PyErr;
+use pyo3::create_exception;
 use pyo3::exceptions::PyFileNotFoundError;
+use pyo3::exceptions::{PyException, PyUserWarning};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyUserWarning};
 
 create_exception!(hull, HullError, PyException, "The root of every error hull raises.");
 create_exception!(hull, MeshError, HullError, "An invalid hull mesh (the message names the triangle, vertex or edge).");
@@ -51,7 +51,8 @@ pub fn step(e: hull_core::StepError) -> PyErr {
 /// `MeshFileNotFoundError(MeshError, FileNotFoundError)`: both a `HullError` and what Python
 /// raises for a missing file. Two bases, so it is made by `type(...)` at import.
 pub fn file_not_found_class<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-    let bases = PyTuple::new(py, [py.get_type::<MeshError>().into_any(), py.get_type::<PyFileNotFoundError>().into_any()])?;
+    let bases =
+        PyTuple::new(py, [py.get_type::<MeshError>().into_any(), py.get_type::<PyFileNotFoundError>().into_any()])?;
     let namespace = PyDict::new(py);
     namespace.set_item("__module__", "hull")?;
     namespace.set_item(

@@ -275,11 +275,12 @@ impl PyHull {
         if !(mesh.hasattr("vertices")? && mesh.hasattr("faces")?) {
             return Err(argument("mesh: expected a trimesh.Trimesh (with `vertices` and `faces`)"));
         }
-        if fix_normals && mesh.hasattr("copy")? {
-            if let Ok(repair) = py.import("trimesh.repair") {
-                mesh = mesh.call_method0("copy")?;
-                repair.call_method1("fix_normals", (&mesh,))?;
-            }
+        if fix_normals
+            && mesh.hasattr("copy")?
+            && let Ok(repair) = py.import("trimesh.repair")
+        {
+            mesh = mesh.call_method0("copy")?;
+            repair.call_method1("fix_normals", (&mesh,))?;
         }
         let vertices = mesh.getattr("vertices")?;
         let faces = mesh.getattr("faces")?;
@@ -293,9 +294,13 @@ impl PyHull {
     fn load(py: Python<'_>, path: &Bound<'_, PyAny>, up: Option<&str>, fix_normals: bool) -> PyResult<Self> {
         up_axis(up)?;
         let os = py.import("os")?;
-        let text: String = os.call_method1("fspath", (path,)).and_then(|p| p.str()).map(|p| p.to_string()).map_err(|_| {
-            argument(format!("path: expected a str or os.PathLike, got {}", path.get_type().name().map_or("?".into(), |n| n.to_string())))
-        })?;
+        let text: String =
+            os.call_method1("fspath", (path,)).and_then(|p| p.str()).map(|p| p.to_string()).map_err(|_| {
+                argument(format!(
+                    "path: expected a str or os.PathLike, got {}",
+                    path.get_type().name().map_or("?".into(), |n| n.to_string())
+                ))
+            })?;
         if !std::path::Path::new(&text).is_file() {
             return Err(crate::errors::file_not_found(py, &text));
         }
@@ -388,13 +393,29 @@ impl PyHull {
         rows(py, flat, 3, 3)
     }
 
-    fn __repr__(&self) -> String {
+    pub fn __repr__(&self) -> String {
+        let p = self.inner.properties();
+        let closed = if self.closed.is_ok() { "True" } else { "False" };
         format!(
-            "Hull({} vertices, {} triangles, volume {:.6} m³, closed: {})",
+            "Hull({} vertices, {} triangles, volume={:?} m³, closed={closed})",
             self.inner.vertices().len(),
             self.inner.triangles().len(),
-            self.inner.properties().volume,
-            self.closed.is_ok()
+            p.volume
         )
     }
+
+    /// Pickled as its vertices and triangles (the same bits; no warnings when rebuilt).
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(Vec<[f64; 3]>, Triangles)> {
+        let vertices = self.inner.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
+        Ok((crate::rebuilder(py, "_rebuild_hull")?, (vertices, self.inner.triangles().to_vec())))
+    }
+}
+
+/// A mesh's triangles, as pickled.
+type Triangles = Vec<[u32; 3]>;
+
+/// Rebuilds a pickled `Hull`.
+#[pyfunction]
+pub fn _rebuild_hull(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> PyResult<PyHull> {
+    PyHull::from_parts(vertices.into_iter().map(Point3::from).collect(), triangles)
 }

@@ -13,6 +13,15 @@ mod world;
 
 use pyo3::prelude::*;
 
+/// What `__reduce__` returns: the function that rebuilds the object, and its arguments.
+pub(crate) type Reduced<A> = PyResult<(Py<PyAny>, A)>;
+
+/// The module's function `name`, by which pickles rebuild an object (pickle finds it again by
+/// its module and name).
+pub(crate) fn rebuilder(py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+    Ok(py.import("hull._hull")?.getattr(name)?.unbind())
+}
+
 #[pymodule]
 fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -38,6 +47,11 @@ fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<solver::Solver>()?;
     m.add_class::<solver::Batch>()?;
     m.add_function(wrap_pyfunction!(solver::compute, m)?)?;
+    m.add_function(wrap_pyfunction!(water::_rebuild_water, m)?)?;
+    m.add_function(wrap_pyfunction!(hull::_rebuild_hull, m)?)?;
+    m.add_function(wrap_pyfunction!(solver::_rebuild_params, m)?)?;
+    m.add_function(wrap_pyfunction!(solver::_rebuild_wrench, m)?)?;
+    m.add_function(wrap_pyfunction!(solver::_rebuild_forces, m)?)?;
     m.add_function(wrap_pyfunction!(solver::natural_radiation, m)?)?;
     m.add_class::<world::World>()?;
     m.add_class::<world::Body>()?;

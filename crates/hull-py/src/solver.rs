@@ -110,8 +110,33 @@ impl Params {
     }
 
     fn __repr__(&self) -> String {
-        format!("Params(enabled={:?})", self.enabled())
+        let names: Vec<String> = self.enabled().iter().map(|n| format!("'{n}'")).collect();
+        format!("Params(enabled=[{}])", names.join(", "))
     }
+
+    /// Equal when every term's switch and coefficient is.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Params>().is_ok_and(|o| o.get().0 == self.0)
+    }
+
+    /// Pickled as the keywords that rebuild it: each term off, or its coefficients.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<(Bound<'py, PyDict>,)> {
+        let terms = PyDict::new(py);
+        let coefficients = self.coefficients(py)?;
+        for kind in ForceKind::ALL.into_iter().filter(|k| k.is_hydrodynamic()) {
+            match coefficients.get_item(kind.name())? {
+                Some(c) => terms.set_item(kind.name(), c)?,
+                None => terms.set_item(kind.name(), false)?,
+            }
+        }
+        Ok((crate::rebuilder(py, "_rebuild_params")?, (terms,)))
+    }
+}
+
+/// Rebuilds a pickled `Params`.
+#[pyfunction]
+pub fn _rebuild_params(terms: &Bound<'_, PyDict>) -> PyResult<Params> {
+    Params::py_new(Some(terms))
 }
 
 /// A force (N) and a torque about the centre of mass (N·m), world frame.
@@ -137,6 +162,59 @@ impl Wrench {
     fn __repr__(&self) -> String {
         format!("Wrench(force={:?}, torque={:?})", self.force.as_slice(), self.torque.as_slice())
     }
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<([f64; 3], [f64; 3])> {
+        Ok((crate::rebuilder(py, "_rebuild_wrench")?, (self.force.into(), self.torque.into())))
+    }
+}
+
+/// Rebuilds a pickled `Wrench`.
+#[pyfunction]
+pub fn _rebuild_wrench(force: [f64; 3], torque: [f64; 3]) -> Wrench {
+    Wrench { force: force.into(), torque: torque.into() }
+}
+
+/// A pickled `Forces`: `(force, torque, breakdown, wetted area, waterline length, centre of
+/// mass, hydrostatic volume, pieces)`, the pieces read (corners, depths, waterline, volume,
+/// centre) or `None`.
+type ForcesState = (
+    [f64; 3],
+    [f64; 3],
+    Vec<(String, [f64; 3], [f64; 3])>,
+    f64,
+    f64,
+    [f64; 3],
+    f64,
+    Option<(Vec<f64>, Vec<f64>, Vec<f64>, f64, [f64; 3])>,
+);
+
+/// Rebuilds a pickled `Forces` (its pieces read).
+#[pyfunction]
+pub fn _rebuild_forces(state: ForcesState) -> PyResult<Forces> {
+    let (force, torque, breakdown, wetted_area, waterline_length, com, hydrostatic_volume, pieces) = state;
+    let breakdown = breakdown
+        .into_iter()
+        .map(|(name, f, t)| {
+            let kind =
+                ForceKind::from_name(&name).ok_or_else(|| argument(format!("Forces state: unknown kind {name:?}")))?;
+            Ok((kind.name(), Wrench { force: f.into(), torque: t.into() }))
+        })
+        .collect::<PyResult<_>>()?;
+    let pieces = match pieces {
+        None => Pieces::None,
+        Some((submerged, depths, waterline, volume, center)) => {
+            Pieces::Read(Read { submerged, depths, waterline, volume, center: Point3::from(center) })
+        }
+    };
+    Ok(Forces {
+        force: force.into(),
+        torque: torque.into(),
+        breakdown,
+        wetted_area,
+        waterline_length,
+        center_of_mass: Point3::from(com),
+        hydrostatic_volume,
+        pieces,
+    })
 }
 
 /// The result of one step.
@@ -481,6 +559,37 @@ impl Forces {
         Ok((sign * a / 2.0, sign * sx / 6.0, sign * sz / 6.0, sign * ixx / 12.0, sign * izz / 12.0, sign * ixz / 24.0))
     }
 
+    /// Pickled with its pieces read (they are the result's, not a solver's).
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(ForcesState,)> {
+        let pieces = match &self.pieces {
+            Pieces::None => None,
+            _ => {
+                let (corners, depths) = self.submerged("submerged_triangles")?;
+                let (volume, center) = self.displacement()?;
+                let center = center.unwrap_or(self.center_of_mass);
+                Some((
+                    corners.to_vec(),
+                    depths.to_vec(),
+                    self.waterline_points()?.to_vec(),
+                    volume,
+                    center.coords.into(),
+                ))
+            }
+        };
+        let breakdown = self.breakdown.iter().map(|(n, w)| (n.to_string(), w.force.into(), w.torque.into())).collect();
+        let state = (
+            self.force.into(),
+            self.torque.into(),
+            breakdown,
+            self.wetted_area,
+            self.waterline_length,
+            self.center_of_mass.coords.into(),
+            self.hydrostatic_volume,
+            pieces,
+        );
+        Ok((crate::rebuilder(py, "_rebuild_forces")?, (state,)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Forces(force={:?}, torque={:?}, wetted_area={:.6})",
@@ -790,6 +899,10 @@ impl Solver {
     #[getter]
     fn hull(&self) -> PyHull {
         self.hull.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Solver({})", self.hull.__repr__())
     }
 
     /// Forgets the slamming history.

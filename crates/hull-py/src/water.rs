@@ -2,6 +2,7 @@
 //! rapier world) and its `f64` surface for the solver.
 
 use hull_core::nalgebra::{self, Point3, Vector3};
+use hull_core::water::Spectrum;
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
     QUERY_LANES, SampleRegion, SampledWaves, SeaState, WaterSurface, WaveComponent, WavePressure, WaveSampling,
@@ -10,7 +11,7 @@ use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 
-use crate::arrays::{NonNegative, floats, scalar, to_numpy, vec3};
+use crate::arrays::{NonNegative, floats, non_negative_or, scalar, to_numpy, vec3};
 use crate::errors::{argument, water as water_err};
 
 /// What kind of surface, with its parameters.
@@ -416,6 +417,12 @@ pub struct FlatWater(pub Water);
 
 #[pymethods]
 impl FlatWater {
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(State,)> {
+        reduce(py, &self.0)
+    }
+    fn __repr__(&self) -> String {
+        self.0.spec.describe()
+    }
     #[new]
     #[pyo3(signature = (level = 0.0, density = 1025.0, *, current = None, gravity = 9.81))]
     fn py_new(level: f64, density: f64, current: Option<&Bound<'_, PyAny>>, gravity: f64) -> PyResult<Self> {
@@ -465,6 +472,12 @@ pub struct AiryWaves(pub Water);
 
 #[pymethods]
 impl AiryWaves {
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(State,)> {
+        reduce(py, &self.0)
+    }
+    fn __repr__(&self) -> String {
+        self.0.spec.describe()
+    }
     #[new]
     #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, depth = None, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[allow(clippy::too_many_arguments)]
@@ -509,6 +522,12 @@ pub struct GerstnerWaves(pub Water);
 
 #[pymethods]
 impl GerstnerWaves {
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(State,)> {
+        reduce(py, &self.0)
+    }
+    fn __repr__(&self) -> String {
+        self.0.spec.describe()
+    }
     #[new]
     #[pyo3(signature = (amplitudes, wavelengths, directions = None, phases = None, *, steepness = 1.0, mean_level = 0.0, density = 1025.0, current = None, gravity = 9.81, pressure = "linear"))]
     #[allow(clippy::too_many_arguments)]
@@ -573,12 +592,18 @@ impl Sea {
 
 #[pymethods]
 impl Sea {
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(State,)> {
+        reduce(py, &self.0)
+    }
+    fn __repr__(&self) -> String {
+        self.0.spec.describe()
+    }
     /// A JONSWAP sea: significant height `hs` (m), peak period `tp` (s), peak enhancement
     /// `gamma`, mean direction (rad from +X towards +Z), cos-2s `spreading` (None:
     /// long-crested), `components` and `seed`; `depth` (m below the mean level, None: deep
     /// water) sets the dispersion `ω² = g k tanh(k d)` and the finite-depth profiles.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
+    #[pyo3(signature = (hs, tp, gamma = 3.3, direction = 0.0, spreading = None, components = None, seed = None, *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[pyo3(
         text_signature = "(hs, tp, gamma=3.3, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\", sampling=\"grid\")"
     )]
@@ -589,8 +614,8 @@ impl Sea {
         gamma: f64,
         direction: f64,
         spreading: Option<f64>,
-        components: NonNegative,
-        seed: NonNegative,
+        components: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
         depth: Option<f64>,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
@@ -599,13 +624,14 @@ impl Sea {
         sampling: &str,
     ) -> PyResult<Self> {
         let state = SeaState::jonswap(hs, tp, gamma);
+        let (components, seed) = (non_negative_or(components, "components", 32)?, non_negative_or(seed, "seed", 0)?);
         Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure, sampling)
     }
 
     /// A Pierson–Moskowitz sea (fully developed): `hs` (m), `tp` (s); the other arguments
     /// as in `jonswap`.
     #[staticmethod]
-    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = NonNegative(32), seed = NonNegative(0), *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
+    #[pyo3(signature = (hs, tp, direction = 0.0, spreading = None, components = None, seed = None, *, depth = None, density = 1025.0, current = None, gravity = 9.81, pressure = "linear", sampling = "grid"))]
     #[pyo3(
         text_signature = "(hs, tp, direction=0.0, spreading=None, components=32, seed=0, *, depth=None, density=1025.0, current=None, gravity=9.81, pressure=\"linear\", sampling=\"grid\")"
     )]
@@ -615,8 +641,8 @@ impl Sea {
         tp: f64,
         direction: f64,
         spreading: Option<f64>,
-        components: NonNegative,
-        seed: NonNegative,
+        components: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
         depth: Option<f64>,
         density: f64,
         current: Option<&Bound<'_, PyAny>>,
@@ -625,6 +651,7 @@ impl Sea {
         sampling: &str,
     ) -> PyResult<Self> {
         let state = SeaState::pierson_moskowitz(hs, tp);
+        let (components, seed) = (non_negative_or(components, "components", 32)?, non_negative_or(seed, "seed", 0)?);
         Self::build(state, direction, spreading, components, seed, density, current, gravity, depth, pressure, sampling)
     }
 
@@ -670,6 +697,12 @@ pub struct HeightField(pub Water);
 
 #[pymethods]
 impl HeightField {
+    fn __reduce__(&self, py: Python<'_>) -> crate::Reduced<(State,)> {
+        reduce(py, &self.0)
+    }
+    fn __repr__(&self) -> String {
+        self.0.spec.describe()
+    }
     #[new]
     #[pyo3(signature = (heights, origin, spacing, *, velocities = None, edge = "error", density = 1025.0, current = None))]
     #[allow(clippy::too_many_arguments)]
@@ -751,4 +784,197 @@ pub fn water_of<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a Water> {
     }
     try_class!(FlatWater, AiryWaves, GerstnerWaves, Sea, HeightField);
     Err(argument("water: expected FlatWater, AiryWaves, GerstnerWaves, Sea or HeightField"))
+}
+
+/// A water's description as Python values, for pickling: `(kind, fields, density, current,
+/// gravity, pressure, sampling)`, every float as stored (the rebuilt water is the same bits).
+type State = (String, Vec<f64>, Option<Vec<f64>>, f64, [f64; 3], f64, bool, Option<u16>);
+
+impl WaterSpec {
+    /// The description as plain values: the kind's name, its numbers (in a fixed order per
+    /// kind), a second list (a grid's velocities), and the shared fields.
+    fn state(&self) -> State {
+        let nan = f64::NAN;
+        let opt = |v: Option<f64>| v.unwrap_or(nan);
+        let flat4 = |c: &[[f64; 4]]| c.iter().flatten().copied().collect::<Vec<f64>>();
+        let (kind, mut numbers, extra) = match &self.kind {
+            WaterKind::Flat { level } => ("flat", vec![*level], None),
+            WaterKind::Airy { components, depth, mean_level } => {
+                ("airy", [vec![opt(*depth), *mean_level], flat4(components)].concat(), None)
+            }
+            WaterKind::Gerstner { components, steepness, mean_level } => {
+                ("gerstner", [vec![*steepness, *mean_level], flat4(components)].concat(), None)
+            }
+            WaterKind::Sea { state, components } => {
+                let (spectrum, hs, tp, gamma) = match state.spectrum {
+                    Spectrum::PiersonMoskowitz { hs, tp } => (0.0, hs, tp, nan),
+                    Spectrum::Jonswap { hs, tp, gamma } => (1.0, hs, tp, gamma),
+                };
+                let numbers = vec![
+                    spectrum,
+                    hs,
+                    tp,
+                    gamma,
+                    state.direction,
+                    opt(state.spreading),
+                    state.mean_level,
+                    state.gravity,
+                    opt(state.depth),
+                    *components as f64,
+                ];
+                // The seed as two exact halves: a u64 does not fit an f64.
+                let seed = [(state.seed >> 32) as f64, (state.seed & 0xffff_ffff) as f64];
+                ("sea", [numbers, seed.to_vec()].concat(), None)
+            }
+            WaterKind::Grid { nx, nz, origin, spacing, heights, velocities, clamp } => (
+                "grid",
+                [
+                    vec![*nx as f64, *nz as f64, origin[0], origin[1], *spacing, f64::from(u8::from(*clamp))],
+                    heights.clone(),
+                ]
+                .concat(),
+                velocities.clone(),
+            ),
+        };
+        numbers.shrink_to_fit();
+        let sampling = match self.sampling {
+            WaveSampling::Direct => None,
+            WaveSampling::Grid { cells_per_wavelength } => Some(cells_per_wavelength),
+        };
+        let current = [self.current.x, self.current.y, self.current.z];
+        let linear = self.pressure == WavePressure::Linear;
+        (kind.to_string(), numbers, extra, self.density, current, self.gravity, linear, sampling)
+    }
+
+    /// The description of `state` (see [`WaterSpec::state`]).
+    fn from_state(state: State) -> PyResult<Self> {
+        let (kind, n, extra, density, current, gravity, linear, sampling) = state;
+        let bad = || argument(format!("water state: not a pickled {kind} water"));
+        let opt = |v: f64| (!v.is_nan()).then_some(v);
+        let fours = |c: &[f64]| -> PyResult<Vec<[f64; 4]>> {
+            if !c.len().is_multiple_of(4) {
+                return Err(bad());
+            }
+            Ok(c.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect())
+        };
+        let kind = match (kind.as_str(), n.as_slice()) {
+            ("flat", [level]) => WaterKind::Flat { level: *level },
+            ("airy", [depth, mean_level, c @ ..]) => {
+                WaterKind::Airy { components: fours(c)?, depth: opt(*depth), mean_level: *mean_level }
+            }
+            ("gerstner", [steepness, mean_level, c @ ..]) => {
+                WaterKind::Gerstner { components: fours(c)?, steepness: *steepness, mean_level: *mean_level }
+            }
+            ("sea", [spectrum, hs, tp, gamma, direction, spreading, mean_level, g, depth, components, high, low]) => {
+                let mut state = if *spectrum == 0.0 {
+                    SeaState::pierson_moskowitz(*hs, *tp)
+                } else {
+                    SeaState::jonswap(*hs, *tp, *gamma)
+                };
+                state.direction = *direction;
+                state.spreading = opt(*spreading);
+                state.seed = ((*high as u64) << 32) | (*low as u64);
+                state.mean_level = *mean_level;
+                state.gravity = *g;
+                state.depth = opt(*depth);
+                WaterKind::Sea { state, components: *components as usize }
+            }
+            ("grid", [nx, nz, x0, z0, spacing, clamp, heights @ ..]) => WaterKind::Grid {
+                nx: *nx as usize,
+                nz: *nz as usize,
+                origin: [*x0, *z0],
+                spacing: *spacing,
+                heights: heights.to_vec(),
+                velocities: extra,
+                clamp: *clamp != 0.0,
+            },
+            _ => return Err(bad()),
+        };
+        let sampling = match sampling {
+            None => WaveSampling::Direct,
+            Some(cells_per_wavelength) => WaveSampling::Grid { cells_per_wavelength },
+        };
+        let pressure = if linear { WavePressure::Linear } else { WavePressure::SurfaceFollowing };
+        Ok(Self { kind, density, current: Vector3::from(current), gravity, pressure, sampling })
+    }
+
+    /// A Python-style description: the constructor's arguments that matter.
+    fn describe(&self) -> String {
+        let mut extra = String::new();
+        if self.current != Vector3::zeros() {
+            extra += &format!(", current=({:?}, {:?}, {:?})", self.current.x, self.current.y, self.current.z);
+        }
+        if self.density != 1025.0 {
+            extra += &format!(", density={:?}", self.density);
+        }
+        if self.gravity != 9.81 {
+            extra += &format!(", gravity={:?}", self.gravity);
+        }
+        let waves = |extra: &mut String| {
+            if self.pressure == WavePressure::SurfaceFollowing {
+                *extra += ", pressure='surface'";
+            }
+            if self.sampling == WaveSampling::Direct {
+                *extra += ", sampling='direct'";
+            }
+        };
+        let depth = |d: Option<f64>| d.map_or("None".to_string(), |d| format!("{d:?}"));
+        match &self.kind {
+            WaterKind::Flat { level } => format!("FlatWater(level={level:?}{extra})"),
+            WaterKind::Airy { components, depth: d, mean_level } => {
+                waves(&mut extra);
+                format!(
+                    "AiryWaves({} components, mean_level={mean_level:?}, depth={}{extra})",
+                    components.len(),
+                    depth(*d)
+                )
+            }
+            WaterKind::Gerstner { components, steepness, mean_level } => {
+                format!(
+                    "GerstnerWaves({} components, steepness={steepness:?}, mean_level={mean_level:?}{extra})",
+                    components.len()
+                )
+            }
+            WaterKind::Sea { state, components } => {
+                waves(&mut extra);
+                let spectrum = match state.spectrum {
+                    Spectrum::PiersonMoskowitz { hs, tp } => format!("pierson_moskowitz(hs={hs:?}, tp={tp:?}"),
+                    Spectrum::Jonswap { hs, tp, gamma } => format!("jonswap(hs={hs:?}, tp={tp:?}, gamma={gamma:?}"),
+                };
+                let spreading = state.spreading.map_or("None".to_string(), |s| format!("{s:?}"));
+                format!(
+                    "Sea.{spectrum}, direction={:?}, spreading={spreading}, components={components}, seed={}, depth={}{extra})",
+                    state.direction,
+                    state.seed,
+                    depth(state.depth)
+                )
+            }
+            WaterKind::Grid { nx, nz, origin, spacing, velocities, clamp, .. } => format!(
+                "HeightField({nx} × {nz} nodes, origin=({:?}, {:?}), spacing={spacing:?}, velocities={}, edge='{}'{extra})",
+                origin[0],
+                origin[1],
+                if velocities.is_some() { "yes" } else { "None" },
+                if *clamp { "clamp" } else { "error" }
+            ),
+        }
+    }
+}
+
+/// Rebuilds a pickled water (`__reduce__` of every water class).
+#[pyfunction]
+pub fn _rebuild_water(py: Python<'_>, state: State) -> PyResult<Py<PyAny>> {
+    let water = Water::from_spec(WaterSpec::from_state(state)?)?;
+    let object = match water.spec.kind {
+        WaterKind::Flat { .. } => Py::new(py, FlatWater(water))?.into_any(),
+        WaterKind::Airy { .. } => Py::new(py, AiryWaves(water))?.into_any(),
+        WaterKind::Gerstner { .. } => Py::new(py, GerstnerWaves(water))?.into_any(),
+        WaterKind::Sea { .. } => Py::new(py, Sea(water))?.into_any(),
+        WaterKind::Grid { .. } => Py::new(py, HeightField(water))?.into_any(),
+    };
+    Ok(object)
+}
+
+/// `__reduce__` of every water class: rebuilt from its description, the same bits.
+fn reduce(py: Python<'_>, water: &Water) -> crate::Reduced<(State,)> {
+    Ok((crate::rebuilder(py, "_rebuild_water")?, (water.spec.state(),)))
 }

@@ -12,7 +12,7 @@ use rapier3d::math::{Pose, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::{ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle};
 
-use crate::arrays::{NonNegative, floats, rotation, scalar, to_numpy, vec3};
+use crate::arrays::{floats, non_negative, non_negative_or, rotation, scalar, to_numpy, vec3};
 use crate::errors::{argument, water as water_err};
 use crate::hull::PyHull;
 use crate::solver::{Forces, Params};
@@ -111,6 +111,11 @@ impl RunResult {
     #[getter]
     fn torque<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.array(py, &self.torque, 3)
+    }
+
+    fn __repr__(&self) -> String {
+        let (first, last) = (self.time.first().copied().unwrap_or(0.0), self.time.last().copied().unwrap_or(0.0));
+        format!("RunResult({} steps of {} bodies, t={first:?} to {last:?} s)", self.time.len(), self.bodies)
     }
 }
 
@@ -275,11 +280,12 @@ impl World {
     }
 
     /// Advances the simulation by `n` steps of `dt`.
-    #[pyo3(signature = (n = NonNegative(1)), text_signature = "($self, n=1)")]
-    fn step(&mut self, n: NonNegative) {
-        for _ in 0..n.0 {
+    #[pyo3(signature = (n = None), text_signature = "($self, n=1)")]
+    fn step(&mut self, n: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        for _ in 0..non_negative_or(n, "n", 1)?.0 {
             self.advance();
         }
+        Ok(())
     }
 
     /// Runs for `seconds` and returns the time series of every body. With `progress`, a
@@ -313,36 +319,36 @@ impl World {
             )));
         }
         let steps = steps as usize;
-        let mut recorder = match record {
-            Some(path) => {
-                let path: std::path::PathBuf =
-                    path.extract().map_err(|_| argument("record must be a path (str or os.PathLike)"))?;
-                let every = u32::try_from(record_every)
-                    .ok()
-                    .filter(|&n| n >= 1)
-                    .ok_or_else(|| argument(format!("record_every must be a positive integer, got {record_every}")))?;
-                let options = RecordOptions {
-                    every,
-                    compression: compress,
-                    water_patch: record_water.then(WaterPatch::default),
-                    arrow_scale: None,
-                };
-                // The folder first: the recorder's own error names no path.
-                let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
-                if let Some(folder) = folder.filter(|f| !f.is_dir()) {
-                    return Err(crate::errors::RecordError::new_err(format!(
-                        "record: cannot write {}: the folder {} does not exist (create it first, e.g. os.makedirs)",
-                        path.display(),
-                        folder.display()
-                    )));
+        let mut recorder =
+            match record {
+                Some(path) => {
+                    let path: std::path::PathBuf =
+                        path.extract().map_err(|_| argument("record must be a path (str or os.PathLike)"))?;
+                    let every = u32::try_from(record_every).ok().filter(|&n| n >= 1).ok_or_else(|| {
+                        argument(format!("record_every must be a positive integer, got {record_every}"))
+                    })?;
+                    let options = RecordOptions {
+                        every,
+                        compression: compress,
+                        water_patch: record_water.then(WaterPatch::default),
+                        arrow_scale: None,
+                    };
+                    // The folder first: the recorder's own error names no path.
+                    let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+                    if let Some(folder) = folder.filter(|f| !f.is_dir()) {
+                        return Err(crate::errors::RecordError::new_err(format!(
+                            "record: cannot write {}: the folder {} does not exist (create it first, e.g. os.makedirs)",
+                            path.display(),
+                            folder.display()
+                        )));
+                    }
+                    let shown = path.display().to_string();
+                    Some(Recorder::create(path, options).map_err(|e| {
+                        crate::errors::RecordError::new_err(format!("record: cannot write {shown}: {e}"))
+                    })?)
                 }
-                let shown = path.display().to_string();
-                Some(Recorder::create(path, options).map_err(|e| {
-                    crate::errors::RecordError::new_err(format!("record: cannot write {shown}: {e}"))
-                })?)
-            }
-            None => None,
-        };
+                None => None,
+            };
         let b = self.entries.len();
         let mut r = RunResult {
             time: Vec::with_capacity(steps),
@@ -473,6 +479,17 @@ impl World {
     #[getter]
     fn dt(&self) -> f64 {
         self.world.integration_parameters.dt as f64
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let water = self.water_object.bind(py).repr().map_or_else(|_| "?".into(), |r| r.to_string());
+        let n = self.entries.len();
+        format!(
+            "World({n} {}, t={:?} s, dt={:?} s, water={water})",
+            if n == 1 { "body" } else { "bodies" },
+            self.time(),
+            self.dt()
+        )
     }
 
     /// The bodies, in the order they were added.
@@ -624,6 +641,14 @@ impl Body {
         self.with(py, |w, e| Ok(w.world.bodies[e.body].mass() as f64))
     }
 
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let (mass, p) = self.with(py, |w, e| {
+            let b = &w.world.bodies[e.body];
+            Ok((b.mass() as f64, na(b.translation())))
+        })?;
+        Ok(format!("Body({} of its World, mass={mass:?} kg, position=[{:?}, {:?}, {:?}])", self.index, p.x, p.y, p.z))
+    }
+
     /// The forces of the last step (water and propulsion), with the submerged triangles and
     /// waterline; zero before the first step. Raises `StepError` if the last step skipped
     /// this body.
@@ -677,7 +702,8 @@ impl Body {
 
     /// Sets thruster `index`'s throttle in `[−1, 1]` (full astern to full ahead); outside it
     /// is an error, not a clamp.
-    fn set_throttle(&self, py: Python<'_>, index: NonNegative, throttle: f64) -> PyResult<()> {
+    fn set_throttle(&self, py: Python<'_>, index: &Bound<'_, PyAny>, throttle: f64) -> PyResult<()> {
+        let index = non_negative(index, "index")?;
         let t = scalar(throttle, "throttle")?;
         if !(-1.0..=1.0).contains(&t) {
             return Err(argument(format!("throttle: expected -1 (full astern) to 1 (full ahead), got {t}")));
@@ -716,7 +742,8 @@ impl Body {
 
     /// Sets rudder `index`'s angle, rad, about the body's +Y axis, within ±π/2 (beyond, the
     /// rudder would face backwards: an error, and most often an angle given in degrees).
-    fn set_rudder_angle(&self, py: Python<'_>, index: NonNegative, angle: f64) -> PyResult<()> {
+    fn set_rudder_angle(&self, py: Python<'_>, index: &Bound<'_, PyAny>, angle: f64) -> PyResult<()> {
+        let index = non_negative(index, "index")?;
         let a = scalar(angle, "angle")?;
         if a.abs() > std::f64::consts::FRAC_PI_2 {
             return Err(argument(format!(

@@ -14,18 +14,22 @@ def test_integer_and_overflow_arguments_are_hull_errors(box_hull: hull.Hull) -> 
     world = hull.World()
     body = world.add_body(box_hull, 500.0)
     body.add_thruster((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), 100.0)
-    with pytest.raises(hull.ArgumentError, match="non-negative integer"):
+    with pytest.raises(hull.ArgumentError, match="^n: expected a non-negative integer below 2.64, got -1$"):
         world.step(-1)
-    with pytest.raises(hull.ArgumentError, match="non-negative integer"):
+    with pytest.raises(hull.ArgumentError, match="^n: .*got a bool"):
+        world.step(True)
+    with pytest.raises(hull.ArgumentError, match="^index: expected a non-negative integer"):
         body.set_throttle(-1, 0.5)
-    with pytest.raises(hull.ArgumentError, match="non-negative integer"):
+    with pytest.raises(hull.ArgumentError, match="^index: expected a non-negative integer"):
         body.set_rudder_angle(2**70, 0.1)
     with pytest.raises(hull.ArgumentError, match="64 GB"):
         world.run(1e300)
     with pytest.raises(hull.WaterError, match="components"):
         hull.Sea.jonswap(1.0, 6.0, components=10**9)
-    with pytest.raises(hull.ArgumentError, match="non-negative integer"):
+    with pytest.raises(hull.ArgumentError, match="^seed: expected a non-negative integer"):
         hull.Sea.jonswap(1.0, 6.0, seed=-3)
+    with pytest.raises(hull.ArgumentError, match="^components: expected a non-negative integer"):
+        hull.Sea.pierson_moskowitz(1.0, 6.0, components="8")
     with pytest.raises(hull.WaterError, match="not finite"):
         hull.AiryWaves([0.3], [12.0]).height(0.0, 0.0, 1e308)
     with pytest.raises(hull.WaterError, match="not finite"):

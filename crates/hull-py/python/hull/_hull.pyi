@@ -7,6 +7,11 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "_rebuild_forces",
+    "_rebuild_hull",
+    "_rebuild_params",
+    "_rebuild_water",
+    "_rebuild_wrench",
     "FORCE_KINDS",
     "AiryWaves",
     "ArgumentError",
@@ -630,3 +635,10 @@ class World:
         """Refills (and moves, with ``origin``) the world's HeightField in place between steps."""
     @property
     def bodies(self) -> list[Body]: ...
+
+# What pickles rebuild objects with (``__reduce__``); not for calling.
+def _rebuild_water(state: Any) -> Any: ...
+def _rebuild_hull(vertices: Any, triangles: Any) -> Hull: ...
+def _rebuild_params(terms: Any) -> Params: ...
+def _rebuild_wrench(force: Any, torque: Any) -> Wrench: ...
+def _rebuild_forces(state: Any) -> Forces: ...
