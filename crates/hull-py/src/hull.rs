@@ -2,7 +2,7 @@
 
 use std::sync::{Arc, Mutex, OnceLock};
 
-use hull_core::nalgebra::Point3;
+use hull_core::nalgebra::{Point3, Vector3};
 use hull_core::{KeptPieces, OwnedHull, Scratch};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
@@ -336,10 +336,26 @@ impl PyHull {
         self.inner.properties().volume
     }
 
-    /// Centroid of the enclosed volume (of the surface when the volume is zero), m.
+    /// Centre of the enclosed volume (of the surface when the volume is zero), m: trimesh's
+    /// `center_mass`, the default centre of mass everywhere in hull.
+    #[getter]
+    fn center_mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        to_numpy(py, self.inner.properties().centroid.coords.as_slice())
+    }
+
+    /// Area-weighted centroid of the surface (of the triangles' centroids), m: trimesh's
+    /// `centroid`. Not the centre of the volume (`center_mass`).
     #[getter]
     fn centroid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        to_numpy(py, self.inner.properties().centroid.coords.as_slice())
+        let (v, t) = (self.inner.vertices(), self.inner.triangles());
+        let (mut sum, mut area) = (Vector3::zeros(), 0.0);
+        for [a, b, c] in t.iter().map(|t| t.map(|i| v[i as usize])) {
+            let doubled = (b - a).cross(&(c - a)).norm();
+            sum += (a.coords + b.coords + c.coords) * (doubled / 6.0);
+            area += doubled / 2.0;
+        }
+        let centre = if area > 0.0 { sum / area } else { self.inner.properties().centroid.coords };
+        to_numpy(py, centre.as_slice())
     }
 
     /// Surface area, m².

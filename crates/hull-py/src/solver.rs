@@ -915,7 +915,7 @@ impl Solver {
 ///
 /// `position` (m) and `rotation` (a scalar-last unit quaternion `(x, y, z, w)` or a 3×3
 /// matrix) map the body frame to the world. `center_of_mass` is in the body frame (default:
-/// the hull's centroid). Hydrodynamic forces follow `params` (default `Params()`) and the
+/// the centre of the hull's volume, `Hull.center_mass`). Hydrodynamic forces follow `params` (default `Params()`) and the
 /// velocities; slamming needs `dt` and acts only in a `Solver` across calls.
 #[pyfunction]
 #[pyo3(

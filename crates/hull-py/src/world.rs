@@ -31,6 +31,77 @@ fn na(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x as f64, v.y as f64, v.z as f64)
 }
 
+/// `World.run`'s progress on `sys.stderr`: a tqdm bar on a terminal when tqdm is installed
+/// (`hull[progress]`), else a bar of its own redrawn with `\r`; to a file or a pipe, a plain
+/// line every tenth of the run (no `\r`). Each shows the wall-time ETA.
+enum Progress<'py> {
+    Off,
+    Tqdm { bar: Bound<'py, PyAny>, told: usize },
+    Own { stderr: Bound<'py, PyAny>, terminal: bool, steps: usize, start: std::time::Instant, shown: usize },
+}
+
+impl<'py> Progress<'py> {
+    fn new(py: Python<'py>, enabled: bool, steps: usize) -> PyResult<Self> {
+        if !enabled || steps == 0 {
+            return Ok(Self::Off);
+        }
+        let stderr = py.import("sys")?.getattr("stderr")?;
+        let terminal = stderr.call_method0("isatty").and_then(|t| t.extract::<bool>()).unwrap_or(false);
+        if terminal && let Ok(tqdm) = py.import("tqdm") {
+            let kwargs = pyo3::types::PyDict::new(py);
+            kwargs.set_item("total", steps)?;
+            kwargs.set_item("unit", "step")?;
+            kwargs.set_item("desc", "World.run")?;
+            kwargs.set_item("file", &stderr)?;
+            return Ok(Self::Tqdm { bar: tqdm.getattr("tqdm")?.call((), Some(&kwargs))?, told: 0 });
+        }
+        Ok(Self::Own { stderr, terminal, steps, start: std::time::Instant::now(), shown: usize::MAX })
+    }
+
+    /// After step `done` of the run, at simulated time `time` (s).
+    fn advance(&mut self, done: usize, time: f64) -> PyResult<()> {
+        match self {
+            Self::Off => Ok(()),
+            Self::Tqdm { bar, told } => {
+                // Told in batches: a Python call per step would cost more than a small step.
+                let total: usize = bar.getattr("total")?.extract()?;
+                if done == total || done - *told >= (total / 500).max(1) {
+                    bar.call_method1("update", (done - *told,))?;
+                    *told = done;
+                }
+                Ok(())
+            }
+            Self::Own { stderr, terminal, steps, start, shown } => {
+                let every = if *terminal { 1 } else { 10 };
+                let percent = 100 * done / *steps;
+                if percent / every == *shown / every && done != *steps {
+                    return Ok(());
+                }
+                *shown = percent;
+                let elapsed = start.elapsed().as_secs_f64();
+                let eta = elapsed * (*steps - done) as f64 / done as f64;
+                let text = if *terminal {
+                    let bar = "#".repeat(percent / 4);
+                    let end = if done == *steps { "\n" } else { "" };
+                    format!("\r[{bar:<25}] {percent:>3}%  t={time:.1} s  {elapsed:.1} s elapsed, ETA {eta:.1} s{end}")
+                } else {
+                    format!("World.run: {percent}% (t={time:.1} s), {elapsed:.1} s elapsed, ETA {eta:.1} s\n")
+                };
+                stderr.call_method1("write", (text,))?;
+                Ok(())
+            }
+        }
+    }
+
+    fn finish(self) -> PyResult<()> {
+        match self {
+            Self::Tqdm { bar, .. } => bar.call_method0("close").map(drop),
+            Self::Own { stderr, .. } => stderr.call_method0("flush").map(drop),
+            Self::Off => Ok(()),
+        }
+    }
+}
+
 /// A rapier3d world with water: bodies float, collide, and can be driven.
 #[pyclass(module = "hull._hull", unsendable)]
 pub struct World {
@@ -163,8 +234,8 @@ impl World {
 
     /// Adds a dynamic body floating on `hull` (body frame). `inertia` (kg·m², about the
     /// centre of mass, body axes) is `(3,)` principal moments or a `(3, 3)` matrix; by default
-    /// that of the hull filled uniformly to `mass`. `center_of_mass` defaults to the hull's
-    /// centroid. A convex-hull collider of the mesh makes it collide with the seabed and the
+    /// that of the hull filled uniformly to `mass`. `center_of_mass` defaults to the centre of
+    /// the hull's volume (`Hull.center_mass`). A convex-hull collider of the mesh makes it collide with the seabed and the
     /// other bodies.
     ///
     /// `added_mass` and `radiation_damping`, each a `(6, 6)` array (body frame, about the
@@ -288,14 +359,18 @@ impl World {
         Ok(())
     }
 
-    /// Runs for `seconds` and returns the time series of every body. With `progress`, a
-    /// progress bar on standard error. With `record`, a path, the run is written to an MCAP
+    /// Runs for `seconds` and returns the time series of every body. With `progress`, the
+    /// progress and its wall-time ETA on `sys.stderr`: tqdm's bar on a terminal when tqdm is
+    /// installed (`hull[progress]`), else a plain bar; to a file or a pipe, a line every tenth
+    /// of the run, without `\r` redraws. With `record`, a path, the run is written to an MCAP
     /// file for Foxglove (every `record_every`-th step, the water patch around each body
     /// unless `record_water` is false, zstd-compressed unless `compress` is false); the file
     /// is finished even if the run stops on an error.
     #[pyo3(signature = (seconds, *, progress = false, record = None, record_every = 1, record_water = true, compress = true))]
+    #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
+        py: Python<'_>,
         seconds: f64,
         progress: bool,
         record: Option<&Bound<'_, PyAny>>,
@@ -360,7 +435,7 @@ impl World {
             force: Vec::with_capacity(steps * b * 3),
             torque: Vec::with_capacity(steps * b * 3),
         };
-        let mut shown = usize::MAX;
+        let mut bar = Progress::new(py, progress, steps)?;
         for k in 0..steps {
             self.advance();
             r.time.push(self.floating.time() as f64);
@@ -381,18 +456,9 @@ impl World {
                     .record(time, &self.world.bodies, &self.floating, &self.surface)
                     .map_err(crate::errors::record)?;
             }
-            if progress {
-                let percent = 100 * (k + 1) / steps.max(1);
-                if percent != shown {
-                    shown = percent;
-                    let bar = "#".repeat(percent / 4);
-                    eprint!("\r[{bar:<25}] {percent:>3}%  {:.1} s", self.floating.time());
-                    if k + 1 == steps {
-                        eprintln!();
-                    }
-                }
-            }
+            bar.advance(k + 1, self.floating.time() as f64)?;
         }
+        bar.finish()?;
         if let Some(recorder) = recorder {
             recorder.finish().map_err(crate::errors::record)?;
         }

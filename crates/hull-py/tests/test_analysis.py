@@ -200,3 +200,82 @@ def test_the_waterplane_stiffness_is_the_derivative_of_the_forces() -> None:
         dx[k] = step
         numeric[:, k] = (wrench(x + dx)[0] - wrench(x - dx)[0]) / (2 * step)
     np.testing.assert_allclose(analytic, numeric, rtol=1e-5, atol=1e-5 * np.max(np.abs(numeric)))
+
+
+def _capytaine_stiffness(h: hull.Hull, draft: float, cog: np.ndarray, rho: float) -> np.ndarray:
+    """capytaine's rigid-body hydrostatic stiffness of `h` upright at `draft`, rotations about
+    the centre of gravity `cog` (body frame), mass the displaced mass."""
+    import capytaine as cpt
+
+    keel = float(h.bounds[0][1])
+    shift = np.array([0.0, -draft - keel, 0.0])  # body frame to a world with the surface at 0
+    to_c = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    mesh = cpt.Mesh(vertices=(h.vertices + shift) @ to_c.T, faces=h.triangles)
+    g_c = to_c @ (cog + shift)
+    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=g_c), center_of_mass=g_c).immersed_part()
+    return np.asarray(body.compute_hydrostatic_stiffness(rho=rho, g=9.81).values)
+
+
+def _fine_box(levels: int = 5) -> trimesh.Trimesh:
+    box = trimesh.creation.box(extents=(4.0, 1.0, 2.0))
+    for _ in range(levels):
+        box = box.subdivide()
+    return box
+
+
+def test_hydrostatic_stiffness_and_gm_agree_with_capytaine() -> None:
+    # A Wigley hull and a box barge with its centre of gravity off every axis (every coupling
+    # nonzero), both finely panelled: capytaine's waterplane integrals are one-point
+    # quadratures on the panels.
+    cases = [
+        (hull.Hull.wigley(10.0, 1.2, 0.6, 0.6, 120, 30), 0.5, np.array([0.0, -0.1, 0.0])),
+        (hull.Hull.from_trimesh(_fine_box()), 0.4, np.array([0.3, 0.05, -0.2])),
+    ]
+    for h, draft, cog in cases:
+        hs = hull.hydrostatics(h, draft, center_of_gravity=cog)
+        assert hs.stiffness is not None and hs.stiffness.shape == (6, 6)
+        reference = _capytaine_stiffness(h, draft, cog, RHO)
+        scale = np.abs(reference).max()
+        np.testing.assert_allclose(hs.stiffness, reference, rtol=2e-3, atol=2e-4 * scale)
+        # GM from the particulars: KB + BM - KG, and the roll stiffness over rho g V for a
+        # waterplane symmetric about the centre of gravity's z.
+        kg = cog[1] - h.bounds[0][1]
+        assert hs.gm_transverse == pytest.approx(hs.kb + hs.bm_transverse - kg, rel=1e-12)
+        assert hs.gm_longitudinal == pytest.approx(hs.kb + hs.bm_longitudinal - kg, rel=1e-12)
+    # capytaine converges to ours as its panels shrink: the gap falls as h^2 (its one-point
+    # quadrature), while ours, exact on any panelling, stays put.
+    cog = np.array([0.3, 0.05, -0.2])
+    gaps = []
+    for levels in [3, 4, 5]:
+        h = hull.Hull.from_trimesh(_fine_box(levels))
+        k = hull.hydrostatics(h, 0.4, center_of_gravity=cog).stiffness
+        reference = _capytaine_stiffness(h, 0.4, cog, RHO)
+        gaps.append(float(np.abs(k - reference).max() / np.abs(reference).max()))
+    assert gaps[0] > 3.0 * gaps[1] > 9.0 * gaps[2], gaps
+    # Box barge, analytic: K33 = rho g L B, K44 = rho g V GM_t with GM_t = d/2 + B^2/(12 d) - KG.
+    L, B, d, kg = 4.0, 2.0, 0.4, 0.55
+    barge = hull.Hull.from_trimesh(trimesh.creation.box(extents=(L, 1.0, B)))
+    hs = hull.hydrostatics(barge, d, center_of_gravity=(0.0, kg - 0.5, 0.0))
+    gm = d / 2 + B * B / (12 * d) - kg
+    assert hs.gm_transverse == pytest.approx(gm, rel=1e-12)
+    assert hs.stiffness[2, 2] == pytest.approx(RHO * 9.81 * L * B, rel=1e-12)
+    assert hs.stiffness[3, 3] == pytest.approx(RHO * 9.81 * L * B * d * gm, rel=1e-12)
+    assert hs.stiffness[4, 4] == pytest.approx(RHO * 9.81 * L * B * d * (d / 2 + L * L / (12 * d) - kg), rel=1e-12)
+
+
+def test_hydrostatics_is_vectorised_over_drafts() -> None:
+    barge = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 2.0)))
+    drafts = np.array([0.2, 0.4, 0.7])
+    table = hull.hydrostatics(barge, drafts, center_of_gravity=(0.0, 0.0, 0.0))
+    assert np.shape(table.displaced_volume) == (3,) and table.center_of_buoyancy.shape == (3, 3)
+    assert table.stiffness is not None and table.stiffness.shape == (3, 6, 6)
+    for i, d in enumerate(drafts):
+        one = hull.hydrostatics(barge, float(d), center_of_gravity=(0.0, 0.0, 0.0))
+        for field in one.__dataclass_fields__:
+            np.testing.assert_array_equal(np.asarray(getattr(table, field))[i], getattr(one, field), err_msg=field)
+    np.testing.assert_allclose(table.displaced_volume, 4.0 * 2.0 * drafts, rtol=1e-12)
+    assert hull.hydrostatics(barge, 0.4).stiffness is None and hull.hydrostatics(barge, 0.4).gm_transverse is None
+    with pytest.raises(hull.ArgumentError, match="draft"):
+        hull.hydrostatics(barge, np.zeros((2, 2)) + 0.3)
+    with pytest.raises(hull.ArgumentError, match="draft"):
+        hull.hydrostatics(barge, [0.3, -0.1])

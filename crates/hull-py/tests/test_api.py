@@ -83,9 +83,21 @@ def test_hull_properties() -> None:
     assert h.area == pytest.approx(2 * (2 + 8 + 4))
     np.testing.assert_allclose(h.bounds, [[-1, -0.5, -2], [1, 0.5, 2]])
     np.testing.assert_allclose(h.centroid, [0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(h.center_mass, [0, 0, 0], atol=1e-12)
     np.testing.assert_allclose(np.diag(h.inertia(12.0)), [12 * (1 + 16) / 12, 12 * (4 + 16) / 12, 12 * (4 + 1) / 12])
     assert h.is_closed and h.is_outward
     h.check()
+
+
+def test_center_mass_and_centroid_mean_what_trimesh_means() -> None:
+    # A cone: its volume's centre (a quarter up) and its surface's area-weighted centroid
+    # differ, and each matches trimesh's property of the same name.
+    mesh = trimesh.creation.cone(radius=1.0, height=2.0, sections=64)
+    h = hull.Hull.from_trimesh(mesh, up="z")
+    to_y_up = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
+    np.testing.assert_allclose(h.center_mass, to_y_up @ mesh.center_mass, atol=1e-12)
+    np.testing.assert_allclose(h.centroid, to_y_up @ mesh.centroid, atol=1e-12)
+    assert abs(h.center_mass[1] - h.centroid[1]) > 0.03
 
 
 def test_load_reads_a_mesh_file(tmp_path: object) -> None:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import io
+import sys
+
 import numpy as np
 import pytest
 import trimesh
@@ -103,3 +106,49 @@ def test_bodies_added_with_one_hull_move_as_bodies_with_their_own() -> None:
     np.testing.assert_array_equal(shared, separate)
     # Afloat (300 kg in a 1 m³ cube of sea water: a 0.29 m draft), not falling.
     assert np.all(np.abs(shared[:, 1]) < 0.5)
+
+
+class _Terminal(io.StringIO):
+    """A stand-in for a terminal's standard error."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def _short_run(progress: bool = True) -> hull.RunResult:
+    world = hull.World()
+    world.add_body(cube(), 500.0)
+    return world.run(60 * world.dt, progress=progress)
+
+
+def test_progress_to_a_file_writes_lines_without_redraws(monkeypatch: pytest.MonkeyPatch) -> None:
+    out = io.StringIO()  # not a terminal
+    monkeypatch.setattr(sys, "stderr", out)
+    _short_run()
+    text = out.getvalue()
+    assert "\r" not in text
+    lines = text.splitlines()
+    assert 5 <= len(lines) <= 11 and lines[-1].startswith("World.run: 100%")
+    assert all("ETA" in line and "elapsed" in line for line in lines)
+    out.truncate(0)
+    _short_run(progress=False)
+    assert out.getvalue() == ""
+
+
+def test_progress_on_a_terminal_uses_tqdm(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("tqdm")
+    out = _Terminal()
+    monkeypatch.setattr(sys, "stderr", out)
+    _short_run()
+    text = out.getvalue()
+    assert "World.run" in text and "100%" in text and "60/60" in text and "step/s" in text
+
+
+def test_progress_on_a_terminal_without_tqdm_draws_its_own_bar(monkeypatch: pytest.MonkeyPatch) -> None:
+    out = _Terminal()
+    monkeypatch.setattr(sys, "stderr", out)
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # import tqdm fails
+    _short_run()
+    text = out.getvalue()
+    assert text.count("\r") >= 50 and text.endswith("\n")
+    assert "100%" in text and "ETA" in text and "step/s" not in text

@@ -379,7 +379,7 @@ def equilibrium(
     max_iterations: int = 60,
 ) -> Equilibrium:
     """The floating pose at rest of ``hull`` with ``mass`` (kg) at ``center_of_mass`` (body frame;
-    default the hull's centroid), starting from ``heel_deg`` and ``trim_deg`` (degrees).
+    default the centre of its volume, ``hull.center_mass``), starting from ``heel_deg`` and ``trim_deg`` (degrees).
 
     The centre of mass is kept above the world origin; the height, heel (about body x) and trim
     (about body z) are solved by Newton's method on the vertical force and the two torques,
@@ -397,7 +397,7 @@ def equilibrium(
     heel, trim = _finite(heel_deg, "heel_deg"), _finite(trim_deg, "trim_deg")
     tolerance = _positive(tolerance, "tolerance")
     max_iterations = _count(max_iterations, "max_iterations", 1, 10_000)
-    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
+    com = hull.center_mass if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     water = FlatWater() if water is None else water
     weight, rho_g = _afloat(hull, mass, water)
     poses = _Poses(hull, water, com)
@@ -523,7 +523,7 @@ def natural_radiation(
     water: Optional[FlatWater] = None,
 ) -> RadiationCoefficients:
     """hull's own added mass and radiation damping of ``hull`` floating upright at rest with
-    ``mass`` (kg) at ``center_of_mass`` (body frame; default the centroid) and ``inertia``
+    ``mass`` (kg) at ``center_of_mass`` (body frame; default ``hull.center_mass``) and ``inertia``
     (3 x 3 about the centre of mass, body frame; default the uniformly filled hull's) in deep
     still ``water``: a boundary-element solution of linear potential flow in Rust (the
     deep-water free-surface Green function), each column at the natural frequency of its
@@ -548,7 +548,7 @@ def _radiation_inputs(
     """The radiation helpers' arguments checked, with their defaults."""
     hull = _check_hull(hull)
     mass = _positive(mass, "mass")
-    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
+    com = hull.center_mass if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     water = FlatWater() if water is None else water
     if not isinstance(water, FlatWater):
         raise ArgumentError("water: radiation coefficients are for still water; give a hull.FlatWater")
@@ -562,7 +562,7 @@ def _inertia_about(hull: Hull, mass: float, com: npt.NDArray[np.float64], inerti
         if i.shape != (3, 3):
             raise ArgumentError(f"inertia: expected shape (3, 3), got {i.shape}")
         return i
-    d = com - hull.centroid
+    d = com - hull.center_mass
     return np.asarray(hull.inertia(mass), dtype=np.float64) + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
 
 
@@ -583,7 +583,7 @@ def radiation_from_capytaine(
     water: Optional[FlatWater] = None,
 ) -> RadiationCoefficients:
     """The added mass and radiation damping of ``hull`` floating upright at rest with ``mass``
-    (kg) at ``center_of_mass`` (body frame; default the centroid) and ``inertia`` (3 x 3 about
+    (kg) at ``center_of_mass`` (body frame; default ``hull.center_mass``) and ``inertia`` (3 x 3 about
     the centre of mass, body frame; default the uniformly filled hull's), in deep ``water``,
     from capytaine's boundary-element solution of linear potential flow (``pip install
     capytaine``). For ``World.add_body(..., added_mass=r.added_mass,
@@ -724,7 +724,7 @@ def gz_curve(
     """
     hull = _check_hull(hull)
     mass = _positive(mass, "mass")
-    com = hull.centroid if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
+    com = hull.center_mass if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
     a = _vector(axis, "axis")
     # Scaled by its largest component first: the norm of a finite axis then neither
     # overflows (1e154 squared) nor underflows.
@@ -750,68 +750,116 @@ def gz_curve(
     return GZCurve(heel_deg=angles, gz=gz)
 
 
+_Floats = Union[float, npt.NDArray[np.float64]]
+
+
 @dataclass(frozen=True)
 class Hydrostatics:
-    """Upright hydrostatic particulars at one draft (see :func:`hydrostatics`)."""
+    """Upright hydrostatic particulars (see :func:`hydrostatics`): floats at one draft, or
+    arrays with a leading axis of drafts when ``draft`` is an array."""
 
-    draft: float
+    draft: _Floats
     """Depth of the lowest point below the water, m."""
-    displaced_volume: float
+    displaced_volume: _Floats
     """m^3."""
     center_of_buoyancy: npt.NDArray[np.float64]
-    """Body frame, m."""
-    kb: float
+    """Body frame, m, ``(3,)`` (or ``(n, 3)``)."""
+    kb: _Floats
     """Height of the centre of buoyancy above the lowest point (keel), m."""
-    waterplane_area: float
+    waterplane_area: _Floats
     """m^2."""
     waterplane_centroid: npt.NDArray[np.float64]
-    """(x, z) of the waterplane's centroid, body frame, m."""
-    bm_transverse: float
+    """(x, z) of the waterplane's centroid, body frame, m, ``(2,)`` (or ``(n, 2)``)."""
+    bm_transverse: _Floats
     """Transverse metacentric radius I_x / V about the waterplane centroid (heel about x), m."""
-    bm_longitudinal: float
+    bm_longitudinal: _Floats
     """Longitudinal metacentric radius I_z / V (trim about z), m."""
+    gm_transverse: Optional[_Floats] = None
+    """Transverse metacentric height ``KB + BM - KG``, m, given ``center_of_gravity``."""
+    gm_longitudinal: Optional[_Floats] = None
+    """Longitudinal metacentric height, m, given ``center_of_gravity``."""
+    stiffness: Optional[npt.NDArray[np.float64]] = None
+    """The 6 x 6 hydrostatic stiffness (N/m, N, N m/rad), given ``center_of_gravity``, in
+    capytaine's convention: its axes (x forward, y = -z of hull's, z = hull's y, up), degrees of
+    freedom surge, sway, heave, roll, pitch, yaw, rotations about the centre of gravity (as
+    ``FloatingBody.compute_hydrostatic_stiffness`` with ``rotation_center`` at the centre of
+    mass), ``(6, 6)`` (or ``(n, 6, 6)``)."""
 
 
-def hydrostatics(hull: Hull, draft: float, water: Optional[FlatWater] = None) -> Hydrostatics:
-    """Displaced volume, centre of buoyancy, waterplane area and centroid and the metacentric
-    radii of ``hull`` floating upright with its lowest point ``draft`` metres below flat water.
-
-    The waterplane comes from the waterline loops (the shoelace formulas for area, centroid and
-    second moments), which the cutting closes exactly on a closed hull.
-    """
-    hull = _check_hull(hull)
-    draft = _positive(draft, "draft")
-    water = FlatWater() if water is None else water
-    if not isinstance(water, FlatWater):
-        raise ArgumentError("water: hydrostatic particulars are defined in flat water")
+def _particulars(
+    hull: Hull, draft: float, water: FlatWater, gravity_center: Optional[npt.NDArray[np.float64]]
+) -> dict[str, Any]:
     keel = float(hull.bounds[0][1])
     position = np.array([0.0, water.level - draft - keel, 0.0])
     f = compute(hull, water, position, (0.0, 0.0, 0.0, 1.0), params=_HYDROSTATICS)
-    segments = f.waterline - position
-    x1, z1 = segments[:, 0, 0], segments[:, 0, 2]
-    x2, z2 = segments[:, 1, 0], segments[:, 1, 2]
-    cross = x1 * z2 - x2 * z1
-    area = 0.5 * float(np.sum(cross))
-    sign = 1.0 if area >= 0.0 else -1.0
-    area *= sign
-    if area == 0.0:
-        raise ArgumentError("draft: the hull does not cut the water at this draft")
-    cx = sign * float(np.sum((x1 + x2) * cross)) / (6.0 * area)
-    cz = sign * float(np.sum((z1 + z2) * cross)) / (6.0 * area)
-    ixx = sign * float(np.sum((z1 * z1 + z1 * z2 + z2 * z2) * cross)) / 12.0 - area * cz * cz
-    izz = sign * float(np.sum((x1 * x1 + x1 * x2 + x2 * x2) * cross)) / 12.0 - area * cx * cx
+    # Moments about the body's origin, then about the waterplane's centroid.
+    w = _Waterplane(*f._waterplane_moments(0.0, 0.0))
+    if w.a == 0.0:
+        raise ArgumentError(f"draft: the hull does not cut the water at a draft of {draft} m")
+    cx, cz = w.sx / w.a, w.sz / w.a
+    ixx = w.izz - w.a * cz * cz  # heel about x: the second moment in z
+    izz = w.ixx - w.a * cx * cx
     volume = f.displaced_volume
     b = f.center_of_buoyancy - position
-    return Hydrostatics(
+    out: dict[str, Any] = dict(
         draft=draft,
         displaced_volume=volume,
         center_of_buoyancy=b,
         kb=float(b[1] - keel),
-        waterplane_area=area,
+        waterplane_area=w.a,
         waterplane_centroid=np.array([cx, cz]),
         bm_transverse=ixx / volume,
         bm_longitudinal=izz / volume,
     )
+    if gravity_center is not None:
+        gx, gy, gz = (float(c) for c in gravity_center)
+        out["gm_transverse"] = float(b[1] - gy) + ixx / volume
+        out["gm_longitudinal"] = float(b[1] - gy) + izz / volume
+        # The waterplane about the centre of gravity (hull's axes), then capytaine's entries.
+        g = _Waterplane(*f._waterplane_moments(gx, gz))
+        rho_g = water.density * water.gravity
+        bg = b - np.array([gx, gy, gz])
+        k = np.zeros((6, 6))
+        k[2, 2] = g.a
+        k[2, 3] = k[3, 2] = -g.sz  # ∫ y_c dA, y_c = -z
+        k[2, 4] = k[4, 2] = -g.sx
+        k[3, 3] = g.izz + volume * bg[1]
+        k[3, 4] = k[4, 3] = g.ixz  # -∫ x_c y_c dA
+        k[3, 5] = -volume * bg[0]
+        k[4, 4] = g.ixx + volume * bg[1]
+        k[4, 5] = volume * bg[2]  # -V (y_B - y_G) in capytaine's axes
+        out["stiffness"] = rho_g * k
+    return out
+
+
+def hydrostatics(
+    hull: Hull,
+    draft: Union[float, Sequence[float], npt.NDArray[np.floating[Any]]],
+    water: Optional[FlatWater] = None,
+    *,
+    center_of_gravity: Optional[Vec3] = None,
+) -> Hydrostatics:
+    """Displaced volume, centre of buoyancy, waterplane area and centroid and the metacentric
+    radii of ``hull`` floating upright with its lowest point ``draft`` metres below flat water;
+    with ``center_of_gravity`` (body frame, m) the metacentric heights and the 6 x 6
+    hydrostatic stiffness too (see :class:`Hydrostatics`). ``draft`` may be an array: every
+    field then has a leading axis of drafts.
+
+    The waterplane comes from the waterline loops (Green's theorem for its area, centroid and
+    second moments), which the cutting closes exactly on a closed hull.
+    """
+    hull = _check_hull(hull)
+    water = FlatWater() if water is None else water
+    if not isinstance(water, FlatWater):
+        raise ArgumentError("water: hydrostatic particulars are defined in flat water")
+    drafts = _reals(draft, "draft")
+    if drafts.ndim > 1 or drafts.size == 0:
+        raise ArgumentError(f"draft: expected a draft or a 1-D array of them, got shape {drafts.shape}")
+    g = None if center_of_gravity is None else _vector(center_of_gravity, "center_of_gravity")
+    rows = [_particulars(hull, _positive(d, "draft"), water, g) for d in drafts.reshape(-1)]
+    if drafts.ndim == 0:
+        return Hydrostatics(**rows[0])
+    return Hydrostatics(**{k: np.array([r[k] for r in rows]) for k in rows[0]})
 
 
 def _pyplot() -> Any:

@@ -110,8 +110,11 @@ class Hull:
     def volume(self) -> float:
         """Enclosed volume (signed; positive for a closed outward hull), m^3."""
     @property
+    def center_mass(self) -> _Array:
+        """Centre of the enclosed volume, ``(3,)``, m (trimesh's ``center_mass``): the default centre of mass."""
+    @property
     def centroid(self) -> _Array:
-        """Centroid of the enclosed volume, ``(3,)``, m."""
+        """Area-weighted centroid of the surface, ``(3,)``, m (trimesh's ``centroid``), not of the volume."""
     @property
     def area(self) -> float:
         """Surface area, m^2."""
@@ -514,7 +517,7 @@ def compute(
 ) -> Forces:
     """The forces on ``hull`` in ``water`` at one pose: ``position`` (m) and ``rotation`` (a
     scalar-last unit quaternion or a 3x3 matrix) map the body frame to the world;
-    ``center_of_mass`` is in the body frame (default: the hull's centroid). Runs on buffers
+    ``center_of_mass`` is in the body frame (default: the centre of its volume, ``hull.center_mass``). Runs on buffers
     the hull keeps between calls, so a call costs about what ``Solver.compute`` does."""
 
 @final
