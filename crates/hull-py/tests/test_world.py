@@ -152,3 +152,24 @@ def test_progress_on_a_terminal_without_tqdm_draws_its_own_bar(monkeypatch: pyte
     text = out.getvalue()
     assert text.count("\r") >= 50 and text.endswith("\n")
     assert "100%" in text and "ETA" in text and "step/s" not in text
+
+
+def test_mass_reads_right_before_the_first_step() -> None:
+    world = hull.World()
+    body = world.add_body(cube(), 500.0, center_of_mass=(0.1, -0.1, 0.0))
+    assert body.mass == pytest.approx(500.0, rel=1e-6)  # an f32 of 500
+
+
+def test_params_none_switches_a_term_off() -> None:
+    # `None` is off, as `False` is; a term not given keeps its default (on).
+    for off in [None, False]:
+        p = hull.Params(viscous=off)
+        assert "viscous" not in p.enabled and "pressure_drag" in p.enabled
+    assert "viscous" in hull.Params().enabled
+    h = cube()
+    water = hull.FlatWater()
+    moving = dict(linear_velocity=(2.0, 0.0, 0.0))
+    f = hull.compute(h, water, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), params=hull.Params(viscous=None), **moving)  # type: ignore[arg-type]
+    assert np.all(f.breakdown["viscous"].force == 0.0)
+    g = hull.compute(h, water, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), params=hull.Params(), **moving)  # type: ignore[arg-type]
+    assert g.breakdown["viscous"].force[0] < 0.0
