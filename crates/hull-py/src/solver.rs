@@ -238,10 +238,39 @@ enum Pieces {
     None,
     /// Read already (a `World` step, whose bodies may have several hulls).
     Read(Read),
-    /// As the step left them, read at the first access (`Solver.compute`: a loop reading the
-    /// forces alone never pays for turning every piece to the world). The storage goes back
-    /// to the hull's spares when the result is dropped.
+    /// As the step left them, read at the first access (`keep_pieces=True`: a loop reading
+    /// the forces alone never pays for turning every piece to the world). The storage goes
+    /// back to the hull's spares when the result is dropped.
     Kept(Box<Kept>),
+    /// Not kept by the step (the default of `Solver.compute` and `compute`): computed again,
+    /// on the same inputs, at the first access.
+    Deferred(Box<Deferred>),
+}
+
+/// What a step's pieces depend on: the hull, the water (an immutable Python object), the
+/// pose and the time; computed again from them when first read, the same bits.
+struct Deferred {
+    hull: PyHull,
+    water: Py<PyAny>,
+    pose: Isometry3<f64>,
+    motion: Motion,
+    kept: OnceLock<Kept>,
+}
+
+impl Deferred {
+    fn resolve(&self, py: Python<'_>) -> PyResult<&Kept> {
+        if let Some(kept) = self.kept.get() {
+            return Ok(kept);
+        }
+        let water = water_of(self.water.bind(py))?;
+        let mut scratch = self.hull.scratch();
+        // The cut depends on the pose, the water and the time alone: hydrostatics suffices.
+        let m = Motion { params: HydrodynamicParams::none(), ..self.motion };
+        py.detach(|| step_on(&mut scratch, &self.hull, water, self.pose, &m, true)).map_err(step)?;
+        let mut pieces = self.hull.spare.pieces(&self.hull.inner);
+        scratch.swap_pieces(&mut pieces);
+        Ok(self.kept.get_or_init(|| Kept::new(self.hull.clone(), pieces)))
+    }
 }
 
 struct Kept {
@@ -328,6 +357,16 @@ impl Drop for Kept {
 }
 
 impl Kept {
+    fn new(hull: PyHull, pieces: KeptPieces<f64>) -> Self {
+        Self {
+            hull,
+            pieces: Some(pieces),
+            displacement: OnceLock::new(),
+            submerged: OnceLock::new(),
+            waterline: OnceLock::new(),
+        }
+    }
+
     fn pieces(&self) -> &KeptPieces<f64> {
         self.pieces.as_ref().expect("kept pieces are taken only when the result is dropped")
     }
@@ -364,15 +403,8 @@ impl Kept {
 }
 
 impl Forces {
-    /// `Solver.compute`'s result, holding `pieces` of `hull` to read at the first access.
-    fn kept(out: &WaterForces<f64>, hull: PyHull, pieces: KeptPieces<f64>, specific_weight: f64) -> Self {
-        let kept = Kept {
-            hull,
-            pieces: Some(pieces),
-            displacement: OnceLock::new(),
-            submerged: OnceLock::new(),
-            waterline: OnceLock::new(),
-        };
+    /// `Solver.compute`'s result, its pieces kept or deferred.
+    fn kept(out: &WaterForces<f64>, pieces: Pieces, specific_weight: f64) -> Self {
         let mut forces = Self::from_parts(
             out.force,
             out.torque,
@@ -383,7 +415,7 @@ impl Forces {
             specific_weight,
             None::<[(Submerged<'_, f64>, &[WaterlineSegment<f64>]); 0]>,
         );
-        forces.pieces = Pieces::Kept(Box::new(kept));
+        forces.pieces = pieces;
         forces
     }
 
@@ -438,36 +470,47 @@ fn no_pieces(what: &str) -> PyErr {
 }
 
 impl Forces {
+    /// The kept pieces, computed now if they were deferred; `None` for the other storages.
+    fn kept_pieces(&self, py: Python<'_>) -> PyResult<Option<&Kept>> {
+        match &self.pieces {
+            Pieces::Kept(kept) => Ok(Some(kept)),
+            Pieces::Deferred(deferred) => deferred.resolve(py).map(Some),
+            Pieces::None | Pieces::Read(_) => Ok(None),
+        }
+    }
+
     /// The displaced volume and its centre, `None` for the centre without pieces.
-    fn displacement(&self) -> PyResult<(f64, Option<Point3<f64>>)> {
+    fn displacement(&self, py: Python<'_>) -> PyResult<(f64, Option<Point3<f64>>)> {
+        if let Some(kept) = self.kept_pieces(py)? {
+            let (volume, center) = kept.displacement(&self.center_of_mass)?;
+            return Ok((volume, Some(center)));
+        }
         Ok(match &self.pieces {
-            Pieces::None => (self.hydrostatic_volume, None),
             Pieces::Read(read) => (read.volume, Some(read.center)),
-            Pieces::Kept(kept) => {
-                let (volume, center) = kept.displacement(&self.center_of_mass)?;
-                (volume, Some(center))
-            }
+            _ => (self.hydrostatic_volume, None),
         })
     }
 
     /// The submerged triangles' corners and depths, flat, world, m.
-    fn submerged(&self, what: &str) -> PyResult<(&[f64], &[f64])> {
+    fn submerged(&self, py: Python<'_>, what: &str) -> PyResult<(&[f64], &[f64])> {
+        if let Some(kept) = self.kept_pieces(py)? {
+            let (corners, depths) = kept.read_submerged(&self.center_of_mass)?;
+            return Ok((corners, depths));
+        }
         match &self.pieces {
-            Pieces::None => Err(no_pieces(what)),
             Pieces::Read(read) => Ok((&read.submerged, &read.depths)),
-            Pieces::Kept(kept) => {
-                let (corners, depths) = kept.read_submerged(&self.center_of_mass)?;
-                Ok((corners, depths))
-            }
+            _ => Err(no_pieces(what)),
         }
     }
 
     /// The waterline segments' ends, flat, world, m.
-    fn waterline_points(&self) -> PyResult<&[f64]> {
+    fn waterline_points(&self, py: Python<'_>) -> PyResult<&[f64]> {
+        if let Some(kept) = self.kept_pieces(py)? {
+            return Ok(kept.read_waterline(&self.center_of_mass));
+        }
         match &self.pieces {
-            Pieces::None => Err(no_pieces("waterline")),
             Pieces::Read(read) => Ok(&read.waterline),
-            Pieces::Kept(kept) => Ok(kept.read_waterline(&self.center_of_mass)),
+            _ => Err(no_pieces("waterline")),
         }
     }
 }
@@ -506,13 +549,13 @@ impl Forces {
     /// Displaced volume, m³ (exact in flat water; in waves the volume the hydrostatic force
     /// corresponds to).
     #[getter]
-    fn displaced_volume(&self) -> PyResult<f64> {
-        Ok(self.displacement()?.0)
+    fn displaced_volume(&self, py: Python<'_>) -> PyResult<f64> {
+        Ok(self.displacement(py)?.0)
     }
     /// Centre of buoyancy, world, m (flat water; see `displaced_volume`).
     #[getter]
     fn center_of_buoyancy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let center = self.displacement()?.1.ok_or_else(|| no_pieces("center_of_buoyancy"))?;
+        let center = self.displacement(py)?.1.ok_or_else(|| no_pieces("center_of_buoyancy"))?;
         Ok(array3(py, &center.coords))
     }
     /// The centre of mass the torques are about, world, m.
@@ -523,27 +566,27 @@ impl Forces {
     /// Submerged triangles, world, `(k, 3, 3)`, m.
     #[getter]
     fn submerged_triangles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (corners, _) = self.submerged("submerged_triangles")?;
+        let (corners, _) = self.submerged(py, "submerged_triangles")?;
         corners.to_pyarray(py).reshape(vec![corners.len() / 9, 3, 3])
     }
     /// Depth below the water at each corner of the submerged triangles, `(k, 3)`, m.
     #[getter]
     fn submerged_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (_, depths) = self.submerged("submerged_depths")?;
+        let (_, depths) = self.submerged(py, "submerged_depths")?;
         depths.to_pyarray(py).reshape(vec![depths.len() / 3, 3])
     }
     /// Waterline segments, world, `(s, 2, 3)`, m.
     #[getter]
     fn waterline<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let points = self.waterline_points()?;
+        let points = self.waterline_points(py)?;
         points.to_pyarray(py).reshape(vec![points.len() / 6, 2, 3])
     }
     /// The waterplane's moments from the waterline, by Green's theorem over its closed
     /// loops, horizontal coordinates relative to `(x0, z0)` (world, m): `(A, ∫x dA, ∫z dA,
     /// ∫x² dA, ∫z² dA, ∫xz dA)`, m² to m⁴, signed so that `A ≥ 0` (every segment is oriented
     /// alike by the cut). For the analysis (`equilibrium`, `gz_curve`, `hydrostatics`).
-    fn _waterplane_moments(&self, x0: f64, z0: f64) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
-        let points = self.waterline_points()?;
+    fn _waterplane_moments(&self, py: Python<'_>, x0: f64, z0: f64) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
+        let points = self.waterline_points(py)?;
         let [mut a, mut sx, mut sz, mut ixx, mut izz, mut ixz] = [0.0; 6];
         for s in points.chunks_exact(6) {
             let (x1, z1, x2, z2) = (s[0] - x0, s[2] - z0, s[3] - x0, s[5] - z0);
@@ -564,13 +607,13 @@ impl Forces {
         let pieces = match &self.pieces {
             Pieces::None => None,
             _ => {
-                let (corners, depths) = self.submerged("submerged_triangles")?;
-                let (volume, center) = self.displacement()?;
+                let (corners, depths) = self.submerged(py, "submerged_triangles")?;
+                let (volume, center) = self.displacement(py)?;
                 let center = center.unwrap_or(self.center_of_mass);
                 Some((
                     corners.to_vec(),
                     depths.to_vec(),
-                    self.waterline_points()?.to_vec(),
+                    self.waterline_points(py)?.to_vec(),
                     volume,
                     center.coords.into(),
                 ))
@@ -770,10 +813,12 @@ impl Solver {
     }
 
     /// The forces on the hull at one pose (see `hull.compute`). Keeps the slamming history
-    /// between calls when `dt` is given.
+    /// between calls when `dt` is given. The submerged pieces are computed again, on the same
+    /// inputs, when the result's pieces are first read; `keep_pieces` keeps them in the step
+    /// (1.3× the step) for a caller that reads them every time.
     #[pyo3(
-        signature = (water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None, dt = None, mass = None),
-        text_signature = "($self, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None, dt=None, mass=None)"
+        signature = (water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None, dt = None, mass = None, keep_pieces = false),
+        text_signature = "($self, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None, dt=None, mass=None, keep_pieces=False)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn compute(
@@ -789,17 +834,31 @@ impl Solver {
         params: Option<&Bound<'_, PyAny>>,
         dt: Option<f64>,
         mass: Option<f64>,
+        keep_pieces: bool,
     ) -> PyResult<Forces> {
+        let water_object = water;
         let water = water_of(water)?;
         let m = motion(&self.hull, water, linear_velocity, angular_velocity, center_of_mass, time.0, params, dt, mass)?;
         let pose = Isometry3::from_parts(
             Translation3::from(vec3(position, "position")?),
             crate::arrays::rotation(rotation, "rotation")?,
         );
-        let out = py.detach(|| self.step(water, pose, &m, true)).map_err(step)?;
-        let mut pieces = self.hull.spare.pieces(&self.hull.inner);
-        self.scratch.swap_pieces(&mut pieces);
-        Ok(Forces::kept(&out, self.hull.clone(), pieces, fluid(water).specific_weight()))
+        let out = py.detach(|| self.step(water, pose, &m, keep_pieces)).map_err(step)?;
+        let pieces = if keep_pieces {
+            let mut pieces = self.hull.spare.pieces(&self.hull.inner);
+            self.scratch.swap_pieces(&mut pieces);
+            Pieces::Kept(Box::new(Kept::new(self.hull.clone(), pieces)))
+        } else {
+            let hull = self.hull.clone();
+            Pieces::Deferred(Box::new(Deferred {
+                hull,
+                water: water_object.clone().unbind(),
+                pose,
+                motion: m,
+                kept: OnceLock::new(),
+            }))
+        };
+        Ok(Forces::kept(&out, pieces, fluid(water).specific_weight()))
     }
 
     /// The forces at many poses without a Python loop: `positions` `(N, 3)`, `rotations`
@@ -919,8 +978,8 @@ impl Solver {
 /// velocities; slamming needs `dt` and acts only in a `Solver` across calls.
 #[pyfunction]
 #[pyo3(
-    signature = (hull, water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None),
-    text_signature = "(hull, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None)"
+    signature = (hull, water, position, rotation, *, linear_velocity = None, angular_velocity = None, center_of_mass = None, time = Seconds(0.0), params = None, keep_pieces = false),
+    text_signature = "(hull, water, position, rotation, *, linear_velocity=None, angular_velocity=None, center_of_mass=None, time=0.0, params=None, keep_pieces=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 pub fn compute(
@@ -934,6 +993,7 @@ pub fn compute(
     center_of_mass: Option<&Bound<'_, PyAny>>,
     time: Seconds,
     params: Option<&Bound<'_, PyAny>>,
+    keep_pieces: bool,
 ) -> PyResult<Forces> {
     let hull = hull.cast::<PyHull>().map_err(|_| {
         if water.is_instance_of::<PyHull>() {
@@ -956,6 +1016,7 @@ pub fn compute(
         params,
         None,
         None,
+        keep_pieces,
     )
 }
 

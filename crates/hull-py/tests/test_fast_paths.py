@@ -50,6 +50,39 @@ def test_results_keep_their_own_pieces_after_later_steps(rng: np.random.Generato
         np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.parametrize("water_name", ["sea", "height field", "flat"])
+def test_deferred_pieces_are_the_kept_pieces(water_name: str, rng: np.random.Generator) -> None:
+    # By default a result computes its pieces again when first read, on its own inputs: the
+    # same bits as the pieces kept by the step, whatever the solver did in between, with
+    # every force on (the deferred step runs hydrostatics alone).
+    h = hull.Hull.from_trimesh(trimesh.creation.icosphere(subdivisions=3, radius=1.0))
+    water = {
+        "sea": hull.Sea.jonswap(1.0, 5.0, components=8, seed=2),
+        "height field": hull.HeightField(rng.normal(0.0, 0.1, size=(30, 30)), (-7.5, -7.5), 0.5, velocities=rng.normal(0.0, 0.5, size=(30, 30, 3))),
+        "flat": hull.FlatWater(0.1),
+    }[water_name]
+    positions, rotations, velocities = _poses(rng, 4)
+    solver = hull.Solver(h)
+    params = hull.Params(damping=True)
+    deferred = [
+        solver.compute(water, p, q, linear_velocity=v, time=1.3, params=params, dt=0.02)
+        for p, q, v in zip(positions, rotations, velocities)
+    ]
+    solver.reset_history()
+    kept = [
+        solver.compute(water, p, q, linear_velocity=v, time=1.3, params=params, dt=0.02, keep_pieces=True)
+        for p, q, v in zip(positions, rotations, velocities)
+    ]
+    for a, b in zip(deferred, kept):
+        np.testing.assert_array_equal(a.force, b.force)
+        for x, y in zip(_pieces(a), _pieces(b)):
+            np.testing.assert_array_equal(x, y)
+        assert a.waterline.shape[0] > 0
+    free = hull.compute(h, water, positions[0], rotations[0], time=1.3)
+    for x, y in zip(_pieces(free), _pieces(hull.compute(h, water, positions[0], rotations[0], time=1.3, keep_pieces=True))):
+        np.testing.assert_array_equal(x, y)
+
+
 def test_compute_on_reused_buffers_equals_a_new_solver(rng: np.random.Generator) -> None:
     h = hull.Hull.wigley(8.0, 1.0, 0.5, 0.4, 30, 10)
     sea = hull.Sea.jonswap(0.8, 4.0, components=6, seed=5)

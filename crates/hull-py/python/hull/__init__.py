@@ -331,7 +331,8 @@ class _Poses:
 
     def at(self, position: npt.NDArray[np.float64], q: npt.NDArray[np.float64]) -> Forces:
         self.count += 1
-        return self.solver.compute(self.water, position, q, center_of_mass=self.com, params=_HYDROSTATICS)
+        # Kept by the step: nearly every pose's waterline and buoyancy are read (the stiffness).
+        return self.solver.compute(self.water, position, q, center_of_mass=self.com, params=_HYDROSTATICS, keep_pieces=True)
 
 
 def _float_height(
@@ -791,7 +792,7 @@ def _particulars(
 ) -> dict[str, Any]:
     keel = float(hull.bounds[0][1])
     position = np.array([0.0, water.level - draft - keel, 0.0])
-    f = compute(hull, water, position, (0.0, 0.0, 0.0, 1.0), params=_HYDROSTATICS)
+    f = compute(hull, water, position, (0.0, 0.0, 0.0, 1.0), params=_HYDROSTATICS, keep_pieces=True)
     # Moments about the body's origin, then about the waterplane's centroid.
     w = _Waterplane(*f._waterplane_moments(0.0, 0.0))
     if w.a == 0.0:

@@ -398,11 +398,11 @@ class Wrench:
 
 @final
 class Forces:
-    """The result of one step. From ``compute``/``Solver.compute`` the submerged pieces are kept
-    as the step left them and turned to arrays when ``submerged_triangles``,
-    ``submerged_depths``, ``waterline``, ``displaced_volume`` or ``center_of_buoyancy`` is
-    first read (a loop reading the forces alone does not pay for them); they stay this
-    pose's whatever is computed after."""
+    """The result of one step. From ``compute``/``Solver.compute`` the submerged pieces are
+    computed (again, on the same inputs, unless ``keep_pieces=True`` kept them) and turned to
+    arrays when ``submerged_triangles``, ``submerged_depths``, ``waterline``,
+    ``displaced_volume`` or ``center_of_buoyancy`` is first read: a loop reading the forces
+    alone does not pay for them. They are this pose's whatever is computed after."""
 
     @property
     def force(self) -> _Array:
@@ -474,9 +474,12 @@ class Solver:
         params: Optional[Params] = None,
         dt: Optional[float] = None,
         mass: Optional[float] = None,
+        keep_pieces: bool = False,
     ) -> Forces:
-        """The forces at one pose (see ``compute``); slamming acts when ``dt`` is given. About 1.4x
-        a pose of ``compute_batch`` on one thread; the pieces cost only when read."""
+        """The forces at one pose (see ``compute``); slamming acts when ``dt`` is given. About a
+        pose of ``compute_batch`` on one thread: the submerged pieces are computed again, on the
+        same inputs, when first read; ``keep_pieces=True`` keeps them in the step instead (about
+        1.3x the step), for a caller that reads them every time."""
     def compute_batch(
         self,
         water: _Water,
@@ -514,11 +517,13 @@ def compute(
     center_of_mass: Optional[_ArrayLike] = None,
     time: float = 0.0,
     params: Optional[Params] = None,
+    keep_pieces: bool = False,
 ) -> Forces:
     """The forces on ``hull`` in ``water`` at one pose: ``position`` (m) and ``rotation`` (a
     scalar-last unit quaternion or a 3x3 matrix) map the body frame to the world;
     ``center_of_mass`` is in the body frame (default: the centre of its volume, ``hull.center_mass``). Runs on buffers
-    the hull keeps between calls, so a call costs about what ``Solver.compute`` does."""
+    the hull keeps between calls, so a call costs about what ``Solver.compute`` does;
+    ``keep_pieces`` as there."""
 
 @final
 class Body:
