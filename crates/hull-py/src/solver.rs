@@ -297,16 +297,21 @@ impl Read {
     /// Adds one hull's submerged triangles, relative to the centre of mass `g` (world
     /// orientation).
     fn add_submerged<T: Real>(&mut self, g: &Point3<f64>, submerged: Submerged<'_, T>) {
-        for t in submerged {
+        // Sized once: growing by doubling reallocates (and, this large, maps fresh pages) often.
+        self.submerged.reserve(9 * submerged.len());
+        self.depths.reserve(3 * submerged.len());
+        // `for_each`: the iterator's `fold` turns a block at a time (a `for` loop, piece by piece).
+        submerged.into_iter().for_each(|t| {
             for p in &t.points {
                 self.submerged.extend_from_slice(&world(g, p));
             }
             self.depths.extend_from_slice(&t.depths.map(Real::to_f64));
-        }
+        });
     }
 
     /// Adds one hull's waterline segments, relative to `g`.
     fn add_waterline<T: Real>(&mut self, g: &Point3<f64>, segments: &[WaterlineSegment<T>]) {
+        self.waterline.reserve(6 * segments.len());
         for s in segments {
             for p in &s.points {
                 self.waterline.extend_from_slice(&world(g, p));
