@@ -279,3 +279,22 @@ def test_hydrostatics_is_vectorised_over_drafts() -> None:
         hull.hydrostatics(barge, np.zeros((2, 2)) + 0.3)
     with pytest.raises(hull.ArgumentError, match="draft"):
         hull.hydrostatics(barge, [0.3, -0.1])
+
+
+def test_equilibrium_says_whether_it_is_stable() -> None:
+    # A wide barge floats stably upright; a tall, narrow box (1.2 m high, 0.8 m wide, 40 %
+    # of the water's density) has an unstable upright equilibrium, which a start of 20
+    # degrees finds, and a stable one on its side, which a start of 60 degrees finds.
+    wide = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 3.0)))
+    assert hull.equilibrium(wide, 0.3 * RHO * wide.volume).stable is True
+    tall = hull.Hull.from_trimesh(trimesh.creation.box(extents=(6.0, 1.2, 0.8)), up="y")
+    mass = 0.4 * RHO * tall.volume
+    upright = hull.equilibrium(tall, mass, heel_deg=20.0)
+    assert upright.converged and abs(upright.heel_deg) < 1e-6 and upright.stable is False
+    with pytest.warns(hull.HullWarning):
+        side = hull.equilibrium(tall, mass, heel_deg=60.0)
+    assert abs(abs(side.heel_deg) - 90.0) < 1e-6 and side.stable is True
+    # GM of the upright box, from the particulars: negative, as the answer says.
+    hs = hull.hydrostatics(tall, 0.4 * 1.2, center_of_gravity=tall.center_mass)
+    assert hs.gm_transverse is not None and hs.gm_transverse < 0.0
+    assert hull.equilibrium(tall, mass, heel_deg=20.0, max_iterations=1).stable in (None, False)

@@ -225,6 +225,11 @@ class Equilibrium:
     the pose is the best found, and ``force`` and ``torque`` say how far it is from rest."""
     poses: int = 0
     """How many poses the solver computed to find it."""
+    stable: Optional[bool] = None
+    """Whether small changes of height, heel and trim are pushed back: the hydrostatic
+    stiffness of (height, heel, trim) at the pose is positive definite. The solver finds the
+    equilibrium nearest its start, which may be an unstable one (a tall, narrow box upright).
+    ``None`` when not converged."""
 
 
 def _pose(
@@ -276,6 +281,13 @@ def _inverse(m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     if not math.isfinite(det) or abs(det) <= 1e-12 * scale**3:
         return np.asarray(np.linalg.pinv(m))
     return np.asarray(np.array(cofactors).reshape(3, 3) / det, dtype=np.float64)
+
+
+def _positive_definite(m: npt.NDArray[np.float64]) -> bool:
+    """Whether the symmetric 3 x 3 ``m`` is positive definite: Sylvester's leading minors (a
+    tenth of an eigenvalue call)."""
+    (a, b, c), (_, e, f), (_, _, i) = m.tolist()
+    return a > 0.0 and a * e - b * b > 0.0 and a * (e * i - f * f) - b * (b * i - f * c) + c * (b * f - e * c) > 0.0
 
 
 def _volume_moment(forces: Forces, y: float) -> float:
@@ -423,6 +435,7 @@ def equilibrium(
         return float(max(abs(d[0]) / size, abs(d[1]), abs(d[2])))
 
     moment: Optional[tuple[npt.NDArray[np.float64], float]] = None
+    stiffness: Optional[npt.NDArray[np.float64]] = None
     for _ in range(max_iterations):
         if np.max(np.abs(r)) < tolerance:
             converged = True
@@ -431,7 +444,8 @@ def equilibrium(
         # and 0.01 rad of where it was read, the Jacobian keeps it (the last, short steps).
         if moment is None or size_of(x - moment[0]) >= 1e-2:
             moment = (x.copy(), _volume_moment(f, x[0]))
-        jacobian = _stiffness(f, x[0], x[1], rho_g, moment[1]) / scale[:, None]
+        stiffness = _stiffness(f, x[0], x[1], rho_g, moment[1])
+        jacobian = stiffness / scale[:, None]
 
         inverse = _inverse(jacobian)
 
@@ -462,6 +476,13 @@ def equilibrium(
         x, r, f = x + step * delta, trial_r, trial_f
     else:
         converged = bool(np.max(np.abs(r)) < tolerance)
+    stable = None
+    if converged:
+        # The last iteration's stiffness, a short step away (none if the height solve alone
+        # converged): the answer costs no pose.
+        if stiffness is None:
+            stiffness = _stiffness(f, x[0], x[1], rho_g)
+        stable = _positive_definite(-0.5 * (stiffness + stiffness.T))
     position, q = _pose(x[0], x[1], x[2], com)
     extent = hull.bounds[1] - hull.bounds[0]
     for name, angle, (a, b) in [("heel", x[1], (1, 2)), ("trim", x[2], (0, 1))]:
@@ -486,6 +507,7 @@ def equilibrium(
         torque=f.torque,
         converged=converged,
         poses=poses.count,
+        stable=stable,
     )
 
 
