@@ -5,13 +5,17 @@ and a run stopped by an error leaves a readable file."""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import jsonschema
 import numpy as np
 import pytest
 import trimesh
-from mcap.reader import make_reader
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
 
 import hull
 
@@ -143,3 +147,46 @@ def test_the_foxglove_layout_plots_recorded_fields(tmp_path: Path) -> None:
             node = node[key]
         assert isinstance(node, (int, float)), value
     assert layout["configById"]["3D!hull"]["followTf"] == "body_0"
+
+
+def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: Path) -> None:
+    # A run killed without warning (no summary, no footer, a chunk cut short) leaves every
+    # chunk written before the kill readable, message by message, in time order.
+    path = tmp_path / "killed.mcap"
+    script = (
+        "import hull, trimesh\n"
+        "world = hull.World(water=hull.AiryWaves([0.3], [14.0]))\n"
+        "box = hull.Hull.from_trimesh(trimesh.creation.box(extents=(4.0, 1.0, 2.0)))\n"
+        "world.add_body(box, 3000.0, position=(0.0, 0.2, 0.0))\n"
+        "print('ready', flush=True)\n"
+        f"world.run(3600.0, record={str(path)!r})\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE)
+    try:
+        assert proc.stdout is not None and proc.stdout.readline().strip() == b"ready"
+        deadline = time.monotonic() + 120.0
+        while (not path.exists() or path.stat().st_size < 3_000_000) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert proc.poll() is None, "the run ended before it could be killed"
+    finally:
+        proc.kill()
+        proc.wait()
+    size = path.stat().st_size
+    assert size >= 3_000_000
+    messages: list[tuple[str, int, bytes]] = []
+    with path.open("rb") as f:
+        try:
+            for _, channel, message in NonSeekingReader(f).iter_messages(log_time_order=False):
+                messages.append((channel.topic, message.log_time, message.data))
+        except McapError:  # the chunk the kill cut short (its length never written): reading stops there
+            pass
+    assert len(messages) > 100
+    per_topic: dict[str, list[int]] = {}
+    for topic, t, data in messages:
+        per_topic.setdefault(topic, []).append(t)
+        json.loads(data)  # every message read is whole
+    assert {"/tf", "/stats/body_0", "/hull/wetted"} <= per_topic.keys()
+    for topic, times in per_topic.items():
+        assert times == sorted(times), topic
+    steps = len(per_topic["/stats/body_0"])
+    assert steps > 50, f"{steps} steps read of a {size}-byte file"
