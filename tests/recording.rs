@@ -9,7 +9,7 @@ use std::io::Cursor;
 use hull_core::hydrodynamics::Damping;
 use hull_core::water::{AiryWaves, WaterSurface, WaveComponent};
 use hull_core::{ForceKind, HydrodynamicParams, shapes};
-use hull_rapier::record::{RecordError, RecordOptions, Recorder, WaterPatch, topics, yaw_pitch_roll};
+use hull_rapier::record::{RecordError, RecordOptions, Recorder, TopicRates, WaterPatch, topics, yaw_pitch_roll};
 use hull_rapier::{FloatingBodySet, HullSource};
 use rapier3d::prelude::*;
 use serde_json::Value;
@@ -319,5 +319,38 @@ fn yaw_pitch_roll_recovers_each_angle() {
             * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll);
         let (y, p, r) = yaw_pitch_roll(&q);
         assert!((y - yaw).abs() < 1e-5 && (p - pitch).abs() < 1e-5 && (r - roll).abs() < 1e-5, "{y} {p} {r}");
+    }
+}
+
+/// Per-topic rates: the transforms and statistics at every recorded step, the wetted
+/// triangles, force arrows and water patch at every n-th of them (the first included); a
+/// rate of zero is an error naming it.
+#[test]
+fn heavy_topics_follow_their_rates() {
+    let steps = 60;
+    let rates = TopicRates { wetted: 4, forces: 3, water: 7 };
+    let run = record_run(steps, RecordOptions { every: 2, rates, ..RecordOptions::default() });
+    let recorded = run.poses.len();
+    assert_eq!(recorded, steps / 2);
+    let all = messages(&run.bytes);
+    let times = |topic: &str| all.iter().filter(|(t, ..)| t == topic).map(|(_, _, time, _)| *time).collect::<Vec<_>>();
+    let every = |n: usize| run.poses.iter().step_by(n).map(|(t, _)| *t).collect::<Vec<_>>();
+    assert_eq!(times(topics::WETTED), every(4));
+    assert_eq!(times(topics::FORCES), every(3));
+    assert_eq!(times(topics::WATER), every(7));
+    assert_eq!(times("/stats/wigley"), every(1));
+    assert_eq!(times(topics::TRANSFORMS).len(), 1 + 2 * recorded);
+    // Each message written still holds every body.
+    for (topic, _, _, value) in all.iter().filter(|(t, ..)| t == topics::WETTED) {
+        assert_eq!(value["entities"].as_array().map(Vec::len), Some(2), "{topic}");
+    }
+    for (name, rates) in [
+        ("rates.wetted", TopicRates { wetted: 0, ..TopicRates::default() }),
+        ("rates.forces", TopicRates { forces: 0, ..TopicRates::default() }),
+        ("rates.water", TopicRates { water: 0, ..TopicRates::default() }),
+    ] {
+        let e =
+            Recorder::new(Cursor::new(Vec::new()), RecordOptions { rates, ..RecordOptions::default() }).unwrap_err();
+        assert!(matches!(e, RecordError::InvalidOption { name: n, .. } if n == name), "{e}");
     }
 }

@@ -4,7 +4,7 @@
 use hull_core::HydrodynamicParams;
 use hull_core::nalgebra::{Matrix3, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3};
 use hull_core::radiation::RadiationCoefficients;
-use hull_rapier::record::{RecordOptions, Recorder, WaterPatch};
+use hull_rapier::record::{RecordOptions, Recorder, TopicRates, WaterPatch};
 use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullSource, Rudder, Thruster};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
@@ -29,6 +29,34 @@ fn glam(v: &Vector3<f64>) -> Vector {
 
 fn na(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+/// `record_rates=`: a dict of heavy topic to a positive count of recorded steps.
+fn topic_rates(rates: Option<&Bound<'_, pyo3::types::PyDict>>) -> PyResult<TopicRates> {
+    use hull_rapier::record::topics;
+    let mut out = TopicRates::default();
+    for (key, value) in rates.into_iter().flat_map(|d| d.iter()) {
+        let topic: String = key.extract().map_err(|_| argument("record_rates: keys must be topic names (str)"))?;
+        let n = non_negative(&value, &format!("record_rates[{topic:?}]"))?.0;
+        let n = u32::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(|| {
+            argument(format!("record_rates[{topic:?}]: expected a positive count of recorded steps, got {n}"))
+        })?;
+        match topic.as_str() {
+            topics::WETTED => out.wetted = n,
+            topics::FORCES => out.forces = n,
+            topics::WATER => out.water = n,
+            _ => {
+                return Err(argument(format!(
+                    "record_rates: {topic:?} has no rate of its own (expected {:?}, {:?} or {:?}; the transforms \
+                     and statistics go into every recorded step)",
+                    topics::WETTED,
+                    topics::FORCES,
+                    topics::WATER
+                )));
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// `World.run`'s progress on `sys.stderr`: a tqdm bar on a terminal when tqdm is installed
@@ -365,8 +393,10 @@ impl World {
     /// of the run, without `\r` redraws. With `record`, a path, the run is written to an MCAP
     /// file for Foxglove (every `record_every`-th step, the water patch around each body
     /// unless `record_water` is false, zstd-compressed unless `compress` is false); the file
-    /// is finished even if the run stops on an error.
-    #[pyo3(signature = (seconds, *, progress = false, record = None, record_every = 1, record_water = true, compress = true))]
+    /// is finished even if the run stops on an error. `record_rates` writes the heavy topics
+    /// (`"/hull/wetted"`, `"/hull/forces"`, `"/water/surface"`) only every n-th recorded step:
+    /// a dict of topic to n.
+    #[pyo3(signature = (seconds, *, progress = false, record = None, record_every = 1, record_water = true, compress = true, record_rates = None))]
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -377,6 +407,7 @@ impl World {
         record_every: i64,
         record_water: bool,
         compress: bool,
+        record_rates: Option<&Bound<'_, pyo3::types::PyDict>>,
     ) -> PyResult<RunResult> {
         let seconds = scalar(seconds, "seconds")?;
         if seconds <= 0.0 {
@@ -407,6 +438,7 @@ impl World {
                         compression: compress,
                         water_patch: record_water.then(WaterPatch::default),
                         arrow_scale: None,
+                        rates: topic_rates(record_rates)?,
                     };
                     // The folder first: the recorder's own error names no path.
                     let folder = path.parent().filter(|p| !p.as_os_str().is_empty());

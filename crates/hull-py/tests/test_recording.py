@@ -190,3 +190,26 @@ def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: P
         assert times == sorted(times), topic
     steps = len(per_topic["/stats/body_0"])
     assert steps > 50, f"{steps} steps read of a {size}-byte file"
+
+
+def test_record_rates_thin_the_heavy_topics(tmp_path: Path) -> None:
+    world, _ = boat_world()
+    full, thin = tmp_path / "full.mcap", tmp_path / "thin.mcap"
+    world.run(1.0, record=full)
+    world, _ = boat_world()
+    result = world.run(1.0, record=thin, record_rates={"/hull/wetted": 5, "/water/surface": 10, "/hull/forces": 2})
+    steps = len(result.time)
+    count = lambda path, topic: sum(t == topic for t, *_ in read(path))  # noqa: E731
+    assert count(thin, "/stats/body_0") == steps and count(thin, "/tf") == count(full, "/tf")
+    assert count(thin, "/hull/wetted") == -(-steps // 5)
+    assert count(thin, "/water/surface") == -(-steps // 10)
+    assert count(thin, "/hull/forces") == -(-steps // 2)
+    assert thin.stat().st_size < 0.5 * full.stat().st_size
+    for rates, message in [
+        ({"/tf": 2}, "no rate of its own"),
+        ({"/hull/wetted": 0}, "positive count"),
+        ({"/hull/wetted": -1}, "non-negative integer"),
+        ({"/hull/wetted": "5"}, "non-negative integer"),
+    ]:
+        with pytest.raises(hull.ArgumentError, match=message):
+            boat_world()[0].run(0.1, record=tmp_path / "bad.mcap", record_rates=rates)  # type: ignore[arg-type]

@@ -87,11 +87,39 @@ pub struct RecordOptions {
     /// Arrow length per newton, m/N. `None` scales each body's arrows so that its weight in
     /// water when fully submerged, `ρ g V`, draws as long as the hull.
     pub arrow_scale: Option<f32>,
+    /// How often the heavy topics are written, in recorded steps: the transforms and the
+    /// statistics go into every recorded step, these into every n-th (the first included).
+    pub rates: TopicRates,
+}
+
+/// Per-topic rates, each a count of recorded steps (1: every recorded step). A water patch
+/// and the wetted triangles are most of a recording's bytes; a viewer scrubbing a run seldom
+/// needs them at the simulation's rate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TopicRates {
+    /// [`topics::WETTED`], the submerged triangles.
+    pub wetted: u32,
+    /// [`topics::FORCES`], the force arrows.
+    pub forces: u32,
+    /// [`topics::WATER`], the water patch around each body.
+    pub water: u32,
+}
+
+impl Default for TopicRates {
+    fn default() -> Self {
+        Self { wetted: 1, forces: 1, water: 1 }
+    }
 }
 
 impl Default for RecordOptions {
     fn default() -> Self {
-        Self { every: 1, compression: true, water_patch: Some(WaterPatch::default()), arrow_scale: None }
+        Self {
+            every: 1,
+            compression: true,
+            water_patch: Some(WaterPatch::default()),
+            arrow_scale: None,
+            rates: TopicRates::default(),
+        }
     }
 }
 
@@ -205,8 +233,16 @@ impl Recorder<BufWriter<File>> {
 impl<W: Write + Seek> Recorder<W> {
     /// Starts a recording into `writer`.
     pub fn new(writer: W, options: RecordOptions) -> Result<Self, RecordError> {
-        if options.every == 0 {
-            return Err(RecordError::InvalidOption { name: "every", reason: "must be at least 1" });
+        let rates = options.rates;
+        for (name, n) in [
+            ("every", options.every),
+            ("rates.wetted", rates.wetted),
+            ("rates.forces", rates.forces),
+            ("rates.water", rates.water),
+        ] {
+            if n == 0 {
+                return Err(RecordError::InvalidOption { name, reason: "must be at least 1" });
+            }
         }
         if let Some(patch) = options.water_patch {
             if !(patch.half_extent.is_finite() && patch.half_extent > 0.0) {
@@ -308,6 +344,10 @@ impl<W: Write + Seek> Recorder<W> {
             self.write(self.transforms, nanos, &root)?;
         }
         let clock = Stamp::from_nanos(nanos);
+        let due = |n: u32| self.recorded.is_multiple_of(u64::from(n));
+        let rates = self.options.rates;
+        let (with_wetted, with_forces) = (due(rates.wetted), due(rates.forces));
+        let with_water = self.options.water_patch.filter(|_| due(rates.water));
         let (mut wetted, mut arrows, mut surfaces) = (SceneUpdate::new(), SceneUpdate::new(), SceneUpdate::new());
         let mut stats = Vec::new();
         for (handle, body) in floating.iter() {
@@ -325,9 +365,13 @@ impl<W: Write + Seek> Recorder<W> {
                 "rotation": quaternion_json(&pose.rotation),
             });
             self.write(self.transforms, nanos, &transform)?;
-            wetted_entity(wetted.entity(), clock, &name, body);
-            force_entity(arrows.entity(), clock, &name, body, arrow_scale);
-            if let Some(patch) = self.options.water_patch {
+            if with_wetted {
+                wetted_entity(wetted.entity(), clock, &name, body);
+            }
+            if with_forces {
+                force_entity(arrows.entity(), clock, &name, body, arrow_scale);
+            }
+            if let Some(patch) = with_water {
                 let mark = surfaces.mark();
                 if !water_entity(surfaces.entity(), clock, &name, body.center_of_mass(), patch, water, time as f32) {
                     surfaces.rewind(mark);
@@ -336,9 +380,13 @@ impl<W: Write + Seek> Recorder<W> {
             let draft = draft(body, &pose, water, time as f32);
             stats.push((stats_channel, stats_json(&stamp, time, &name, &pose, &velocity, draft, body)));
         }
-        self.write_raw(self.wetted, nanos, wetted.finish().as_bytes())?;
-        self.write_raw(self.forces, nanos, arrows.finish().as_bytes())?;
-        if self.options.water_patch.is_some() {
+        if with_wetted {
+            self.write_raw(self.wetted, nanos, wetted.finish().as_bytes())?;
+        }
+        if with_forces {
+            self.write_raw(self.forces, nanos, arrows.finish().as_bytes())?;
+        }
+        if with_water.is_some() {
             self.write_raw(self.water, nanos, surfaces.finish().as_bytes())?;
         }
         for (channel, message) in stats {

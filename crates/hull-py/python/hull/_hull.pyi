@@ -618,12 +618,15 @@ class World:
         record_every: int = 1,
         record_water: bool = True,
         compress: bool = True,
+        record_rates: Optional[dict[str, int]] = None,
     ) -> RunResult:
         """Runs for ``seconds`` (> 0; ``step(n)`` for whole steps); returns every body's time
-        series. ``record``: an MCAP file
-        for Foxglove, written every ``record_every``-th step (water patch unless
-        ``record_water`` is false, zstd unless ``compress`` is false), finished even when the
-        run stops on an error."""
+        series. ``progress=True``: tqdm's bar on a terminal (``hull[progress]``), else plain
+        lines with the wall-time ETA. ``record``: an MCAP file for Foxglove, written every
+        ``record_every``-th step (water patch unless ``record_water`` is false, zstd unless
+        ``compress`` is false), finished even when the run stops on an error;
+        ``record_rates`` writes the heavy topics only every n-th recorded step, e.g.
+        ``{"/hull/wetted": 10, "/water/surface": 10, "/hull/forces": 2}``."""
     @property
     def time(self) -> float: ...
     @property
