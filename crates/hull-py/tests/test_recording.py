@@ -5,6 +5,7 @@ and a run stopped by an error leaves a readable file."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import time
@@ -147,6 +148,18 @@ def test_the_foxglove_layout_plots_recorded_fields(tmp_path: Path) -> None:
             node = node[key]
         assert isinstance(node, (int, float)), value
     assert layout["configById"]["3D!hull"]["followTf"] == "body_0"
+    # One unit per plot, named in its title: a force never shares an axis with m² or m/s.
+    units = re.compile(r"\(([^)]+)\)$")
+    placed = json.dumps(layout["layout"])
+    for panel, config in layout["configById"].items():
+        if not panel.startswith("Plot!"):
+            continue
+        assert panel in placed, f"{panel} is not in the layout"
+        title = units.search(config["title"])
+        assert title, f"{panel}: no unit in its title {config['title']!r}"
+        for p in config["paths"]:
+            label = units.search(p["label"])
+            assert label and label.group(1) == title.group(1), f"{panel}: {p['label']!r} under {config['title']!r}"
 
 
 def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: Path) -> None:
