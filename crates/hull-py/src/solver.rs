@@ -267,9 +267,8 @@ impl Deferred {
         // The cut depends on the pose, the water and the time alone: hydrostatics suffices.
         let m = Motion { params: HydrodynamicParams::none(), ..self.motion };
         py.detach(|| step_on(&mut scratch, &self.hull, water, self.pose, &m, true)).map_err(step)?;
-        let mut pieces = self.hull.spare.pieces(&self.hull.inner);
-        scratch.swap_pieces(&mut pieces);
-        Ok(self.kept.get_or_init(|| Kept::new(self.hull.clone(), pieces)))
+        let kept = Kept::take(&self.hull, &mut scratch);
+        Ok(self.kept.get_or_init(|| kept))
     }
 }
 
@@ -362,9 +361,12 @@ impl Drop for Kept {
 }
 
 impl Kept {
-    fn new(hull: PyHull, pieces: KeptPieces<f64>) -> Self {
+    /// The pieces `scratch`'s last step kept, swapped out into storage from `hull`'s spares.
+    fn take(hull: &PyHull, scratch: &mut Scratch<f64>) -> Self {
+        let mut pieces = hull.spare.pieces(&hull.inner);
+        scratch.swap_pieces(&mut pieces);
         Self {
-            hull,
+            hull: hull.clone(),
             pieces: Some(pieces),
             displacement: OnceLock::new(),
             submerged: OnceLock::new(),
@@ -850,9 +852,7 @@ impl Solver {
         );
         let out = py.detach(|| self.step(water, pose, &m, keep_pieces)).map_err(step)?;
         let pieces = if keep_pieces {
-            let mut pieces = self.hull.spare.pieces(&self.hull.inner);
-            self.scratch.swap_pieces(&mut pieces);
-            Pieces::Kept(Box::new(Kept::new(self.hull.clone(), pieces)))
+            Pieces::Kept(Box::new(Kept::take(&self.hull, &mut self.scratch)))
         } else {
             let hull = self.hull.clone();
             Pieces::Deferred(Box::new(Deferred {
