@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -219,3 +220,11 @@ def test_controls_out_of_range_are_errors_not_clamps(box_hull: hull.Hull) -> Non
         body.set_rudder_angle(r, 30.0)
     body.set_rudder_angle(r, math.radians(30.0))
     body.set_rudder_angle(r, -math.pi / 2)
+
+
+def test_an_equilibrium_start_past_a_turn_is_named() -> None:
+    barge = hull.Hull.from_trimesh(trimesh.creation.box(extents=(6.0, 1.0, 2.0)))
+    for key in ("heel_deg", "trim_deg"):
+        with pytest.raises(hull.ArgumentError, match=f"{key} is the starting angle, within ±360 degrees"):
+            hull.equilibrium(barge, 3000.0, **{key: 1.2e16})
+    assert hull.equilibrium(barge, 3000.0, heel_deg=360.0).converged

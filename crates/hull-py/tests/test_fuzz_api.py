@@ -135,7 +135,8 @@ def test_public_call_works_or_raises_a_hull_error(name: str) -> None:
     def run(args: tuple[Any, ...]) -> None:
         try:
             result = call(*args)
-        except hull.HullError:
+        except (hull.HullError, hull.HullWarning):
+            # A typed error, or hull's own diagnostic (a start on its side can stay there).
             return
         assert _finite(result), f"{name}{args!r} returned non-finite {result!r}"
 

@@ -408,6 +408,11 @@ def equilibrium(
     hull = _check_hull(hull)
     mass = _positive(mass, "mass")
     heel, trim = _finite(heel_deg, "heel_deg"), _finite(trim_deg, "trim_deg")
+    for label, angle in (("heel_deg", heel), ("trim_deg", trim)):
+        # Past a turn an angle names no other start, and far past it (1e16 degrees) it names
+        # none at all: sin and cos of it are rounding noise.
+        if abs(angle) > 360.0:
+            raise ArgumentError(f"equilibrium: {label} is the starting angle, within ±360 degrees, got {angle}")
     tolerance = _positive(tolerance, "tolerance")
     max_iterations = _count(max_iterations, "max_iterations", 1, 10_000)
     com = hull.center_mass if center_of_mass is None else _vector(center_of_mass, "center_of_mass")
