@@ -11,7 +11,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use hull_core::HydrodynamicParams;
 use hull_core::water::{FlatWater, SeaState, WaterSurface};
 use hull_rapier::FloatingBodySet;
-use hull_rapier::record::{RecordOptions, Recorder};
+use hull_rapier::record::{RecordOptions, Recorder, TopicRates};
 use hull_validation::workload::{FleetHull, wigley_fleet};
 use rapier3d::prelude::*;
 
@@ -91,7 +91,8 @@ impl std::io::Seek for Discard {
 }
 
 /// What recording costs: 10 boats in the sea, water forces plus the rapier step, without a
-/// recorder and with one writing every step (zstd, with and without the water patch).
+/// recorder and with one writing every step (zstd; default rates with and without the water
+/// patch, and every topic at every step).
 fn recording(c: &mut Criterion) {
     let sea = SeaState::jonswap(2.0, 7.0, 3.3).with_spreading(8.0).with_seed(5).airy::<f32>(8).unwrap();
     let mut group = c.benchmark_group("recording");
@@ -100,7 +101,14 @@ fn recording(c: &mut Criterion) {
     group.throughput(Throughput::Elements(boats as u64));
     let with_water = RecordOptions::default();
     let without_water = RecordOptions { water_patch: None, ..RecordOptions::default() };
-    for (name, options) in [("off", None), ("on", Some(with_water)), ("on_without_water", Some(without_water))] {
+    let every_topic = RecordOptions { rates: TopicRates::ALL, ..RecordOptions::default() };
+    let cases = [
+        ("off", None),
+        ("on", Some(with_water)),
+        ("on_without_water", Some(without_water)),
+        ("on_every_topic_every_step", Some(every_topic)),
+    ];
+    for (name, options) in cases {
         let (mut world, mut floating) = scene(boats, FleetHull::Shared, true);
         let mut recorder = options.map(|o| Recorder::new(Discard::default(), o).unwrap());
         let mut time = 0.0f64;

@@ -1,7 +1,8 @@
-//! MCAP recordings read back with the `mcap` crate: the channels and schemas Foxglove
-//! expects, the message counts, increasing timestamps, the recorded poses equal to the
-//! simulated ones, a file left readable by a run that stops on an error, and the same bytes
-//! from the same run.
+//! MCAP recordings read back with the `mcap` crate, every message decoded with
+//! `prost-reflect` from the protobuf descriptors its channel carries (as Foxglove decodes
+//! them): the channels and schemas Foxglove expects, the message counts, increasing
+//! timestamps, the recorded poses equal to the simulated ones, a file left readable by a run
+//! that stops on an error, and the same bytes from the same run.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Cursor;
@@ -9,8 +10,11 @@ use std::io::Cursor;
 use hull_core::hydrodynamics::Damping;
 use hull_core::water::{AiryWaves, WaterSurface, WaveComponent};
 use hull_core::{ForceKind, HydrodynamicParams, shapes};
-use hull_rapier::record::{RecordError, RecordOptions, Recorder, TopicRates, WaterPatch, topics, yaw_pitch_roll};
+use hull_rapier::record::{
+    Compression, RecordError, RecordOptions, Recorder, TopicRates, WaterPatch, topics, yaw_pitch_roll,
+};
 use hull_rapier::{FloatingBodySet, HullSource};
+use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, Value as ReflectValue};
 use rapier3d::prelude::*;
 use serde_json::Value;
 
@@ -84,27 +88,63 @@ fn record_run(steps: usize, options: RecordOptions) -> Run {
     Run { bytes: recorder.finish().unwrap().into_inner(), poses }
 }
 
+/// A decoded protobuf message as JSON, every field present (defaults included), named as in
+/// the schema; timestamps are `{seconds, nanos}`, enums their numbers.
+fn to_json(message: &DynamicMessage) -> Value {
+    let mut out = serde_json::Map::new();
+    for field in prost_reflect::ReflectMessage::descriptor(message).fields() {
+        out.insert(field.name().to_owned(), value_json(&message.get_field(&field)));
+    }
+    Value::Object(out)
+}
+
+fn value_json(v: &ReflectValue) -> Value {
+    match v {
+        ReflectValue::Bool(b) => Value::from(*b),
+        ReflectValue::I32(x) | ReflectValue::EnumNumber(x) => Value::from(*x),
+        ReflectValue::I64(x) => Value::from(*x),
+        ReflectValue::U32(x) => Value::from(*x),
+        ReflectValue::U64(x) => Value::from(*x),
+        ReflectValue::F32(x) => Value::from(f64::from(*x)),
+        ReflectValue::F64(x) => Value::from(*x),
+        ReflectValue::String(s) => Value::from(s.as_str()),
+        ReflectValue::Bytes(b) => Value::from(b.len()),
+        ReflectValue::Message(m) => to_json(m),
+        ReflectValue::List(items) => Value::Array(items.iter().map(value_json).collect()),
+        ReflectValue::Map(_) => panic!("hull writes no protobuf maps"),
+    }
+}
+
+/// Every message of a recording: topic, schema name, log time and the message decoded with
+/// its channel's own schema.
 fn messages(bytes: &[u8]) -> Vec<(String, String, u64, Value)> {
+    let mut pools: BTreeMap<u16, MessageDescriptor> = BTreeMap::new();
     mcap::MessageStream::new(bytes)
         .unwrap()
         .map(|m| {
             let m = m.unwrap();
-            let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
-            assert_eq!(m.channel.message_encoding, "json");
-            assert_eq!(m.channel.schema.as_ref().unwrap().encoding, "jsonschema");
-            (m.channel.topic.clone(), schema, m.log_time, serde_json::from_slice(&m.data).unwrap())
+            let schema = m.channel.schema.as_ref().expect("every channel has a schema");
+            assert_eq!(m.channel.message_encoding, "protobuf");
+            assert_eq!(schema.encoding, "protobuf");
+            let descriptor = pools.entry(m.channel.id).or_insert_with(|| {
+                let pool = DescriptorPool::decode(schema.data.as_ref()).expect("a FileDescriptorSet");
+                pool.get_message_by_name(&schema.name).unwrap_or_else(|| panic!("{} in its descriptors", schema.name))
+            });
+            let decoded = DynamicMessage::decode(descriptor.clone(), m.data.as_ref()).expect("a message of its schema");
+            (m.channel.topic.clone(), schema.name.clone(), m.log_time, to_json(&decoded))
         })
         .collect()
 }
 
 fn stamp_nanos(v: &Value) -> u64 {
-    v["sec"].as_u64().unwrap() * 1_000_000_000 + v["nsec"].as_u64().unwrap()
+    v["seconds"].as_u64().or_else(|| v["seconds"].as_i64().map(|s| s as u64)).unwrap() * 1_000_000_000
+        + v["nanos"].as_i64().unwrap() as u64
 }
 
 #[test]
 fn a_recording_reads_back_as_simulated() {
     let steps = 90;
-    let run = record_run(steps, RecordOptions { every: 3, ..RecordOptions::default() });
+    let run = record_run(steps, RecordOptions { every: 3, rates: TopicRates::ALL, ..RecordOptions::default() });
     let recorded = run.poses.len();
     assert_eq!(recorded, steps / 3);
     let all = messages(&run.bytes);
@@ -112,23 +152,32 @@ fn a_recording_reads_back_as_simulated() {
     // Channels and schemas, as Foxglove names them.
     let channels: BTreeMap<&str, &str> = all.iter().map(|(t, s, _, _)| (t.as_str(), s.as_str())).collect();
     let expected: BTreeMap<&str, &str> = [
-        (topics::TRANSFORMS, "foxglove.FrameTransform"),
+        (topics::TRANSFORMS, "foxglove.FrameTransforms"),
         (topics::MESH, "foxglove.SceneUpdate"),
         (topics::WETTED, "foxglove.SceneUpdate"),
         (topics::FORCES, "foxglove.SceneUpdate"),
         (topics::WATER, "foxglove.SceneUpdate"),
-        ("/stats/wigley", "hull.BodyStats"),
-        ("/stats/body_1", "hull.BodyStats"),
+        ("/stats/wigley", "bodystats.BodyStats"),
+        ("/stats/body_1", "bodystats.BodyStats"),
     ]
     .into_iter()
     .collect();
     assert_eq!(channels, expected);
 
-    // Counts: one root transform plus one per body per step; the meshes once.
+    // Counts: one message per topic per step (transforms: the root and one per body); the
+    // meshes once, both bodies in the first message.
     let count = |topic: &str| all.iter().filter(|(t, ..)| t == topic).count();
-    assert_eq!(count(topics::TRANSFORMS), 1 + 2 * recorded);
-    assert_eq!(count(topics::MESH), 2);
-    for topic in [topics::WETTED, topics::FORCES, topics::WATER, "/stats/wigley", "/stats/body_1"] {
+    assert_eq!(count(topics::MESH), 1);
+    let meshes = &all.iter().find(|(t, ..)| t == topics::MESH).unwrap().3["entities"];
+    assert_eq!(meshes.as_array().map(Vec::len), Some(2));
+    for mesh in meshes.as_array().unwrap() {
+        assert_eq!(mesh["frame_locked"], true);
+        let t = &mesh["triangles"][0];
+        let (points, indices) = (t["points"].as_array().unwrap().len(), t["indices"].as_array().unwrap());
+        assert!(points >= 8 && indices.len() % 3 == 0, "{points} points, {} indices", indices.len());
+        assert!(indices.iter().all(|i| (i.as_u64().unwrap() as usize) < points));
+    }
+    for topic in [topics::TRANSFORMS, topics::WETTED, topics::FORCES, topics::WATER, "/stats/wigley", "/stats/body_1"] {
         assert_eq!(count(topic), recorded, "{topic}");
     }
     let summary = mcap::Summary::read(&run.bytes).unwrap().expect("a summary");
@@ -140,21 +189,37 @@ fn a_recording_reads_back_as_simulated() {
     let steps_seen: BTreeSet<u64> = times.iter().copied().collect();
     assert_eq!(steps_seen.len(), recorded);
     for (topic, _, log_time, m) in &all {
-        let stamp = if topic.starts_with("/stats") || topic == topics::TRANSFORMS {
-            &m["timestamp"]
+        let stamps: Vec<&Value> = if topic.starts_with("/stats") {
+            vec![&m["timestamp"]]
+        } else if topic == topics::TRANSFORMS {
+            m["transforms"].as_array().unwrap().iter().map(|t| &t["timestamp"]).collect()
         } else {
-            &m["entities"][0]["timestamp"]
+            m["entities"].as_array().unwrap().iter().map(|e| &e["timestamp"]).collect()
         };
-        assert_eq!(stamp_nanos(stamp), *log_time, "{topic}");
+        for stamp in stamps {
+            assert_eq!(stamp_nanos(stamp), *log_time, "{topic}");
+        }
     }
 
-    // The recorded poses are the simulated ones, to the bit (f32 → JSON → f64 is exact).
+    // The recorded poses are the simulated ones, to the bit (f32 → protobuf double is exact).
     let frames = ["wigley", "body_1"];
-    let transforms: Vec<_> = all.iter().filter(|(t, ..)| t == topics::TRANSFORMS).skip(1).collect();
+    let transforms: Vec<_> = all.iter().filter(|(t, ..)| t == topics::TRANSFORMS).collect();
     for (k, (log_time, poses)) in run.poses.iter().enumerate() {
+        let (_, _, t, message) = transforms[k];
+        assert_eq!(t, log_time);
+        let list = message["transforms"].as_array().unwrap();
+        assert_eq!(list.len(), 1 + poses.len());
+        // The root transform, in every message (a live viewer may join late), turns Y up
+        // into Z up: +90° about X.
+        assert_eq!(
+            (list[0]["parent_frame_id"].as_str(), list[0]["child_frame_id"].as_str()),
+            (Some("map"), Some("world"))
+        );
+        let half = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((list[0]["rotation"]["x"].as_f64().unwrap() - half).abs() < 1e-7);
+        assert!((list[0]["rotation"]["w"].as_f64().unwrap() - half).abs() < 1e-7);
         for (b, (translation, rotation)) in poses.iter().enumerate() {
-            let (_, _, t, m) = transforms[2 * k + b];
-            assert_eq!(t, log_time);
+            let m = &list[1 + b];
             assert_eq!(m["parent_frame_id"], "world");
             assert_eq!(m["child_frame_id"], frames[b]);
             let got_t = ["x", "y", "z"].map(|c| m["translation"][c].as_f64().unwrap() as f32);
@@ -163,9 +228,6 @@ fn a_recording_reads_back_as_simulated() {
             assert_eq!(&got_q, rotation, "step {k}, body {b}");
         }
     }
-    // The root transform turns Y up into Z up.
-    let root = &all.iter().find(|(t, ..)| t == topics::TRANSFORMS).unwrap().3;
-    assert_eq!((root["parent_frame_id"].as_str(), root["child_frame_id"].as_str()), (Some("map"), Some("world")));
 
     // The boats float: the stats say so, consistently with the poses.
     let last_stats = &all.iter().rev().find(|(t, ..)| t == "/stats/wigley").unwrap().3;
@@ -175,7 +237,7 @@ fn a_recording_reads_back_as_simulated() {
     assert!(last_stats["wetted_area"].as_f64().unwrap() > 1.0);
     assert!(last_stats["waterline_length"].as_f64().unwrap() > 8.0);
     assert!(last_stats["kinds"]["hydrostatic"]["force"]["y"].as_f64().unwrap() > 0.0);
-    // Every force kind is in the statistics, and in their schema, in ForceKind's order.
+    // Every force kind is in the statistics' schema (a field each, named by ForceKind::name).
     let kinds: Vec<&str> = last_stats["kinds"].as_object().unwrap().keys().map(String::as_str).collect();
     let mut expected: Vec<&str> = ForceKind::ALL.iter().map(|k| k.name()).collect();
     expected.sort_unstable();
@@ -187,11 +249,40 @@ fn a_recording_reads_back_as_simulated() {
     let count = arrows["entities"][0]["arrows"].as_array().unwrap().len();
     assert!(count >= 5, "{count} arrows");
     assert_eq!(last_stats["status"], "ok");
-    // Wetted triangles come in threes; waterline points in pairs (LINE_LIST).
-    let wetted = &all.iter().rev().find(|(t, ..)| t == topics::WETTED).unwrap().3;
+    // Wetted triangles come in threes of indices into shared corners, and their area is the
+    // wetted area the statistics of the same step give; waterline points in pairs (LINE_LIST).
+    let (_, _, wet_time, wetted) = all.iter().rev().find(|(t, ..)| t == topics::WETTED).unwrap();
     for entity in wetted["entities"].as_array().unwrap() {
-        assert!(!entity["triangles"][0]["points"].as_array().unwrap().is_empty(), "the boats keep their pieces");
-        assert_eq!(entity["triangles"][0]["points"].as_array().unwrap().len() % 3, 0);
+        let list = &entity["triangles"][0];
+        let points: Vec<[f64; 3]> = list["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| ["x", "y", "z"].map(|c| p[c].as_f64().unwrap()))
+            .collect();
+        let indices: Vec<usize> =
+            list["indices"].as_array().unwrap().iter().map(|i| i.as_u64().unwrap() as usize).collect();
+        assert!(!points.is_empty(), "the boats keep their pieces");
+        assert!(indices.len().is_multiple_of(3) && indices.iter().all(|&i| i < points.len()));
+        assert!(
+            points.len() < indices.len(),
+            "whole triangles share corners: {} points, {} indices",
+            points.len(),
+            indices.len()
+        );
+        let area: f64 = indices
+            .chunks(3)
+            .map(|t| {
+                let [a, b, c] = [points[t[0]], points[t[1]], points[t[2]]];
+                let (u, v) = ([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+                let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+                0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+            })
+            .sum();
+        let body = entity["id"].as_str().unwrap().trim_end_matches("/wetted");
+        let stats = &all.iter().find(|(t, _, time, _)| t == &format!("/stats/{body}") && time == wet_time).unwrap().3;
+        let recorded = stats["wetted_area"].as_f64().unwrap();
+        assert!((area - recorded).abs() <= 1e-4 * recorded, "{body}: triangles {area} m², stats {recorded} m²");
         assert_eq!(entity["lines"][0]["type"], 2);
         assert_eq!(entity["lines"][0]["points"].as_array().unwrap().len() % 2, 0);
     }
@@ -207,27 +298,34 @@ fn a_recording_reads_back_as_simulated() {
 }
 
 #[test]
-fn the_same_run_gives_the_same_bytes_and_compression_is_optional() {
-    let compressed = record_run(30, RecordOptions::default());
-    let again = record_run(30, RecordOptions::default());
-    assert!(compressed.bytes == again.bytes, "a recording is deterministic");
-    let plain = record_run(30, RecordOptions { compression: false, ..RecordOptions::default() });
-    assert_eq!(messages(&plain.bytes).len(), messages(&compressed.bytes).len());
-    assert!(
-        compressed.bytes.len() * 2 < plain.bytes.len(),
-        "zstd: {} vs {} bytes",
-        compressed.bytes.len(),
-        plain.bytes.len()
-    );
+fn the_same_run_gives_the_same_bytes_in_every_compression() {
+    let every = |compression| {
+        let options = RecordOptions { compression, rates: TopicRates::ALL, ..RecordOptions::default() };
+        let (a, b) = (record_run(30, options), record_run(30, options));
+        assert!(a.bytes == b.bytes, "{compression:?}: a recording is deterministic");
+        a
+    };
+    let (lz4, zstd, plain) = (every(Compression::Lz4), every(Compression::Zstd), every(Compression::None));
+    assert_eq!(RecordOptions::default().compression, Compression::Lz4);
+    // Each reads back to the same messages.
+    let (m_lz4, m_zstd, m_plain) = (messages(&lz4.bytes), messages(&zstd.bytes), messages(&plain.bytes));
+    assert!(m_lz4 == m_plain && m_zstd == m_plain, "the messages do not depend on the compression");
+    let compression = |bytes: &[u8]| {
+        let summary = mcap::Summary::read(bytes).unwrap().expect("a summary");
+        summary.chunk_indexes.iter().map(|c| c.compression.clone()).collect::<BTreeSet<_>>()
+    };
+    assert_eq!(compression(&lz4.bytes), BTreeSet::from(["lz4".to_owned()]));
+    assert_eq!(compression(&zstd.bytes), BTreeSet::from(["zstd".to_owned()]));
+    assert_eq!(compression(&plain.bytes), BTreeSet::from([String::new()]));
+    assert!(zstd.bytes.len() < lz4.bytes.len() && lz4.bytes.len() * 2 < plain.bytes.len());
     let no_water = record_run(30, RecordOptions { water_patch: None, ..RecordOptions::default() });
     assert!(messages(&no_water.bytes).iter().all(|(t, ..)| t != topics::WATER));
-    // The figures of the size estimate in hull_rapier::record's docs.
     let per_step = |r: &Run| r.bytes.len() as f64 / r.poses.len() as f64;
     println!(
-        "bytes per recorded step, 2 bodies: {:.0} zstd, {:.0} uncompressed, {:.0} zstd without the water patch",
-        per_step(&compressed),
+        "bytes per recorded step, 2 bodies, every topic: {:.0} lz4, {:.0} zstd, {:.0} uncompressed",
+        per_step(&lz4),
+        per_step(&zstd),
         per_step(&plain),
-        per_step(&no_water)
     );
 }
 
@@ -322,6 +420,15 @@ fn yaw_pitch_roll_recovers_each_angle() {
     }
 }
 
+#[test]
+fn by_default_the_heavy_topics_go_out_at_10_hz_of_a_60_hz_run_and_the_arrows_at_30() {
+    let run = record_run(30, RecordOptions::default());
+    let all = messages(&run.bytes);
+    let count = |topic: &str| all.iter().filter(|(t, ..)| t == topic).count();
+    assert_eq!((count(topics::WETTED), count(topics::WATER)), (5, 5));
+    assert_eq!((count(topics::FORCES), count(topics::TRANSFORMS), count("/stats/wigley")), (15, 30, 30));
+}
+
 /// Per-topic rates: the transforms and statistics at every recorded step, the wetted
 /// triangles, force arrows and water patch at every n-th of them (the first included); a
 /// rate of zero is an error naming it.
@@ -339,7 +446,7 @@ fn heavy_topics_follow_their_rates() {
     assert_eq!(times(topics::FORCES), every(3));
     assert_eq!(times(topics::WATER), every(7));
     assert_eq!(times("/stats/wigley"), every(1));
-    assert_eq!(times(topics::TRANSFORMS).len(), 1 + 2 * recorded);
+    assert_eq!(times(topics::TRANSFORMS), every(1));
     // Each message written still holds every body.
     for (topic, _, _, value) in all.iter().filter(|(t, ..)| t == topics::WETTED) {
         assert_eq!(value["entities"].as_array().map(Vec::len), Some(2), "{topic}");
@@ -353,4 +460,51 @@ fn heavy_topics_follow_their_rates() {
             Recorder::new(Cursor::new(Vec::new()), RecordOptions { rates, ..RecordOptions::default() }).unwrap_err();
         assert!(matches!(e, RecordError::InvalidOption { name: n, .. } if n == name), "{e}");
     }
+}
+
+/// A writer that fails once it has taken `limit` bytes, as a full disk does.
+struct FullDisk {
+    inner: Cursor<Vec<u8>>,
+    limit: usize,
+}
+
+impl std::io::Write for FullDisk {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.inner.get_ref().len() + buf.len() > self.limit {
+            return Err(std::io::Error::new(std::io::ErrorKind::StorageFull, "disk full"));
+        }
+        self.inner.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for FullDisk {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.inner.seek(pos)
+    }
+}
+
+/// The SDK's sink logs a failed write and carries on; the recorder reports it, from the
+/// `record` after it (or from `finish`), as an I/O error.
+#[test]
+fn a_failed_write_is_reported() {
+    let (mut world, mut floating, _) = scene();
+    let water = waves();
+    let disk = FullDisk { inner: Cursor::new(Vec::new()), limit: 4096 };
+    let options = RecordOptions { compression: Compression::None, ..RecordOptions::default() };
+    let mut recorder = Recorder::new(disk, options).unwrap();
+    let mut failed = None;
+    for k in 0..200 {
+        floating.update_world(&mut world, &water);
+        world.step();
+        if let Err(e) = recorder.record(k as f64 / 60.0, &world.bodies, &floating, &water) {
+            failed = Some((k, e));
+            break;
+        }
+    }
+    let (k, e) = failed.expect("a full disk stops the recording");
+    assert!(matches!(&e, RecordError::Io(io) if io.kind() == std::io::ErrorKind::StorageFull), "step {k}: {e}");
+    assert!(e.to_string().contains("disk full"), "{e}");
 }

@@ -4,7 +4,9 @@
 use hull_core::HydrodynamicParams;
 use hull_core::nalgebra::{Matrix3, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3};
 use hull_core::radiation::RadiationCoefficients;
-use hull_rapier::record::{RecordOptions, Recorder, TopicRates, WaterPatch};
+use hull_rapier::record::{
+    Compression, LiveOptions, LiveServer, RecordError, RecordOptions, Recorder, TopicRates, WaterPatch,
+};
 use hull_rapier::{FloatingBodyHandle, FloatingBodySet, HullSource, Rudder, Thruster};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
@@ -138,6 +140,79 @@ pub struct World {
     water_object: Py<PyAny>,
     surface: AnyWater<f32>,
     entries: Vec<Entry>,
+    /// The live view `serve` started: every run streams to it until `stop_serving`.
+    live: Option<LiveServer>,
+}
+
+/// A run's recorder: to a file (and perhaps live too), or live only.
+enum RunRecorder {
+    File(Recorder<std::io::BufWriter<std::fs::File>>),
+    Live(Recorder<std::io::Empty>),
+}
+
+impl RunRecorder {
+    fn record(&mut self, time: f64, world: &World) -> Result<bool, RecordError> {
+        match self {
+            Self::File(r) => r.record(time, &world.world.bodies, &world.floating, &world.surface),
+            Self::Live(r) => r.record(time, &world.world.bodies, &world.floating, &world.surface),
+        }
+    }
+
+    fn finish(self) -> Result<(), RecordError> {
+        match self {
+            Self::File(r) => r.finish().map(drop),
+            Self::Live(r) => r.finish().map(drop),
+        }
+    }
+}
+
+/// Starts a live server on `host:port` and says on `sys.stderr` where to connect.
+fn start_live(py: Python<'_>, host: &str, port: u16) -> PyResult<LiveServer> {
+    let options = LiveOptions { host: host.to_owned(), port, ..LiveOptions::default() };
+    let server = LiveServer::start(options).map_err(|e| {
+        crate::errors::RecordError::new_err(format!(
+            "live: cannot serve on {host}:{port}: {e} (another program may hold the port: pass another, or 0 for a \
+             free one)"
+        ))
+    })?;
+    let stderr = py.import("sys")?.getattr("stderr")?;
+    stderr.call_method1(
+        "write",
+        (format!(
+            "hull: live view on {url}; in the Foxglove app: Open connection > Foxglove WebSocket > {url}\n",
+            url = server.url()
+        ),),
+    )?;
+    stderr.call_method0("flush")?;
+    Ok(server)
+}
+
+/// `compress=`: `None` or `True` (LZ4), `False`, `"lz4"`, `"zstd"` or `"none"`.
+fn compression(compress: Option<&Bound<'_, PyAny>>) -> PyResult<Compression> {
+    let Some(compress) = compress else { return Ok(Compression::Lz4) };
+    if let Ok(on) = compress.cast::<pyo3::types::PyBool>() {
+        return Ok(if on.is_true() { Compression::Lz4 } else { Compression::None });
+    }
+    match compress.extract::<String>().as_deref() {
+        Ok("lz4") => Ok(Compression::Lz4),
+        Ok("zstd") => Ok(Compression::Zstd),
+        Ok("none") => Ok(Compression::None),
+        _ => Err(argument(format!(
+            "compress must be True (LZ4), False, \"lz4\", \"zstd\" or \"none\", got {}",
+            compress.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+        ))),
+    }
+}
+
+/// `live=`: `True` (port 8765), a port number, or `False`/`None`.
+fn live_port(live: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u16>> {
+    let Some(live) = live else { return Ok(None) };
+    if let Ok(on) = live.cast::<pyo3::types::PyBool>() {
+        return Ok(on.is_true().then_some(LiveOptions::default().port));
+    }
+    let port: i64 =
+        live.extract().map_err(|_| argument("live must be True, False or a port number (int, 0 for a free one)"))?;
+    u16::try_from(port).map(Some).map_err(|_| argument(format!("live: port must be in 0..=65535, got {port}")))
 }
 
 impl World {
@@ -257,7 +332,7 @@ impl World {
         }
         let mut floating = FloatingBodySet::new();
         floating.fluid = hull_core::Fluid { density: water.spec.density as f32, gravity: -gravity.y as f32 };
-        Ok(Self { world, floating, water_object, surface, entries: Vec::new() })
+        Ok(Self { world, floating, water_object, surface, entries: Vec::new(), live: None })
     }
 
     /// Adds a dynamic body floating on `hull` (body frame). `inertia` (kg·m², about the
@@ -392,11 +467,15 @@ impl World {
     /// installed (`hull[progress]`), else a plain bar; to a file or a pipe, a line every tenth
     /// of the run, without `\r` redraws. With `record`, a path, the run is written to an MCAP
     /// file for Foxglove (every `record_every`-th step, the water patch around each body
-    /// unless `record_water` is false, zstd-compressed unless `compress` is false); the file
+    /// unless `record_water` is false; chunks LZ4-compressed, or `compress="zstd"` for smaller
+    /// files, `False` for none); the file
     /// is finished even if the run stops on an error. `record_rates` writes the heavy topics
     /// (`"/hull/wetted"`, `"/hull/forces"`, `"/water/surface"`) only every n-th recorded step:
-    /// a dict of topic to n.
-    #[pyo3(signature = (seconds, *, progress = false, record = None, record_every = 1, record_water = true, compress = true, record_rates = None))]
+    /// a dict of topic to n (by default 6, 2 and 6: the wetted triangles and the water patch
+    /// at 10 Hz of a 60 Hz run, the arrows at 30 Hz; 1 for every step). With `live` (`True` for port 8765, or a port) the same topics
+    /// stream to the Foxglove app during the run (a world `serve`d streams every run);
+    /// `realtime` paces the run to the wall clock, on by default when live.
+    #[pyo3(signature = (seconds, *, progress = false, record = None, record_every = 1, record_water = true, compress = None, record_rates = None, live = None, realtime = None))]
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -406,8 +485,10 @@ impl World {
         record: Option<&Bound<'_, PyAny>>,
         record_every: i64,
         record_water: bool,
-        compress: bool,
+        compress: Option<&Bound<'_, PyAny>>,
         record_rates: Option<&Bound<'_, pyo3::types::PyDict>>,
+        live: Option<&Bound<'_, PyAny>>,
+        realtime: Option<bool>,
     ) -> PyResult<RunResult> {
         let seconds = scalar(seconds, "seconds")?;
         if seconds <= 0.0 {
@@ -425,37 +506,59 @@ impl World {
             )));
         }
         let steps = steps as usize;
-        let mut recorder =
-            match record {
-                Some(path) => {
-                    let path: std::path::PathBuf =
-                        path.extract().map_err(|_| argument("record must be a path (str or os.PathLike)"))?;
-                    let every = u32::try_from(record_every).ok().filter(|&n| n >= 1).ok_or_else(|| {
-                        argument(format!("record_every must be a positive integer, got {record_every}"))
-                    })?;
-                    let options = RecordOptions {
-                        every,
-                        compression: compress,
-                        water_patch: record_water.then(WaterPatch::default),
-                        arrow_scale: None,
-                        rates: topic_rates(record_rates)?,
-                    };
-                    // The folder first: the recorder's own error names no path.
-                    let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
-                    if let Some(folder) = folder.filter(|f| !f.is_dir()) {
-                        return Err(crate::errors::RecordError::new_err(format!(
-                            "record: cannot write {}: the folder {} does not exist (create it first, e.g. os.makedirs)",
-                            path.display(),
-                            folder.display()
-                        )));
-                    }
-                    let shown = path.display().to_string();
-                    Some(Recorder::create(path, options).map_err(|e| {
-                        crate::errors::RecordError::new_err(format!("record: cannot write {shown}: {e}"))
-                    })?)
+        let live_port = live_port(live)?;
+        let every = u32::try_from(record_every)
+            .ok()
+            .filter(|&n| n >= 1)
+            .ok_or_else(|| argument(format!("record_every must be a positive integer, got {record_every}")))?;
+        let options = RecordOptions {
+            every,
+            compression: compression(compress)?,
+            water_patch: record_water.then(WaterPatch::default),
+            arrow_scale: None,
+            rates: topic_rates(record_rates)?,
+        };
+        // A world `serve`d streams every run; `live=` alone serves this run only.
+        let run_server = match (&self.live, live_port) {
+            (None, Some(port)) => Some(start_live(py, "127.0.0.1", port)?),
+            _ => None,
+        };
+        let server = self.live.as_ref().or(run_server.as_ref());
+        let live_err = |e: RecordError| crate::errors::RecordError::new_err(format!("live: {e}"));
+        let mut recorder = match record {
+            Some(path) => {
+                let path: std::path::PathBuf =
+                    path.extract().map_err(|_| argument("record must be a path (str or os.PathLike)"))?;
+                // The folder first: the recorder's own error names no path.
+                let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+                if let Some(folder) = folder.filter(|f| !f.is_dir()) {
+                    return Err(crate::errors::RecordError::new_err(format!(
+                        "record: cannot write {}: the folder {} does not exist (create it first, e.g. os.makedirs)",
+                        path.display(),
+                        folder.display()
+                    )));
                 }
+                let shown = path.display().to_string();
+                let cannot = |e: &dyn std::fmt::Display| {
+                    crate::errors::RecordError::new_err(format!("record: cannot write {shown}: {e}"))
+                };
+                let recorder = match server {
+                    Some(server) => {
+                        let file = std::fs::File::create(&path).map_err(|e| cannot(&e))?;
+                        Recorder::with_live(std::io::BufWriter::new(file), options, server).map_err(|e| cannot(&e))?
+                    }
+                    None => Recorder::create(&path, options).map_err(|e| cannot(&e))?,
+                };
+                Some(RunRecorder::File(recorder))
+            }
+            None => match server {
+                Some(server) => Some(RunRecorder::Live(Recorder::live(server, options).map_err(live_err)?)),
                 None => None,
-            };
+            },
+        };
+        let pace = realtime.unwrap_or(server.is_some());
+        let wall = std::time::Instant::now();
+        let start_time = self.floating.time() as f64;
         let b = self.entries.len();
         let mut r = RunResult {
             time: Vec::with_capacity(steps),
@@ -484,17 +587,56 @@ impl World {
             }
             if let Some(recorder) = recorder.as_mut() {
                 let time = self.floating.time() as f64;
-                recorder
-                    .record(time, &self.world.bodies, &self.floating, &self.surface)
-                    .map_err(crate::errors::record)?;
+                recorder.record(time, self).map_err(crate::errors::record)?;
             }
             bar.advance(k + 1, self.floating.time() as f64)?;
+            if pace {
+                // Sleep off the lead over the wall clock, without the GIL, and let Ctrl-C in.
+                let ahead = (self.floating.time() as f64 - start_time) - wall.elapsed().as_secs_f64();
+                if ahead > 1e-3 {
+                    py.detach(|| std::thread::sleep(std::time::Duration::from_secs_f64(ahead)));
+                }
+                py.check_signals()?;
+            }
         }
         bar.finish()?;
         if let Some(recorder) = recorder {
             recorder.finish().map_err(crate::errors::record)?;
         }
+        if let Some(server) = run_server {
+            server.stop();
+        }
         Ok(r)
+    }
+
+    /// Serves the live view on `host:port` (localhost, 8765 by default; 0 picks a free
+    /// port) until `stop_serving`: every run from now on streams to the Foxglove app, which
+    /// connects to the URL this returns (`ws://host:port`, also written to `sys.stderr`).
+    /// Serving already, it returns the URL it serves on.
+    #[pyo3(signature = (port = 8765, *, host = "127.0.0.1"))]
+    fn serve(&mut self, py: Python<'_>, port: i64, host: &str) -> PyResult<String> {
+        if let Some(server) = &self.live {
+            return Ok(server.url());
+        }
+        let port =
+            u16::try_from(port).map_err(|_| argument(format!("serve: port must be in 0..=65535, got {port}")))?;
+        let server = start_live(py, host, port)?;
+        let url = server.url();
+        self.live = Some(server);
+        Ok(url)
+    }
+
+    /// Stops the live view `serve` started (nothing if none).
+    fn stop_serving(&mut self, py: Python<'_>) {
+        if let Some(server) = self.live.take() {
+            py.detach(|| server.stop());
+        }
+    }
+
+    /// `ws://host:port` of the live view `serve` started, or None.
+    #[getter]
+    fn live_url(&self) -> Option<String> {
+        self.live.as_ref().map(LiveServer::url)
     }
 
     /// Simulated time, s.

@@ -1,6 +1,7 @@
-"""MCAP recordings from Python, read back with the PyPI ``mcap`` package: every message is
-JSON that validates against its channel's JSON schema, the poses are the simulated ones,
-and a run stopped by an error leaves a readable file."""
+"""MCAP recordings from Python, read back with the PyPI ``mcap`` package and
+``mcap-protobuf-support``: every message decodes with the protobuf schema its channel
+carries, times rise per channel, the values are the simulated ones, and a run stopped by an
+error, or killed, leaves a readable file."""
 
 from __future__ import annotations
 
@@ -11,12 +12,13 @@ import sys
 import time
 from pathlib import Path
 
-import jsonschema
 import numpy as np
 import pytest
 import trimesh
+from google.protobuf.message import Message
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
+from mcap_protobuf.decoder import DecoderFactory
 
 import hull
 
@@ -30,56 +32,83 @@ def boat_world() -> tuple[hull.World, hull.Body]:
     return world, body
 
 
-def read(path: Path) -> list[tuple[str, str, int, dict[str, object], dict[str, object]]]:
+def read(path: Path) -> list[tuple[str, str, int, Message]]:
+    """Every message, decoded with its channel's schema: topic, schema name, log time, message."""
     out = []
     with path.open("rb") as f:
-        for schema, channel, message in make_reader(f).iter_messages():
-            assert schema is not None and schema.encoding == "jsonschema"
-            assert channel.message_encoding == "json"
-            out.append((channel.topic, schema.name, message.log_time, json.loads(schema.data), json.loads(message.data)))
+        for schema, channel, message, decoded in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages():
+            assert schema is not None and schema.encoding == "protobuf"
+            assert channel.message_encoding == "protobuf"
+            out.append((channel.topic, schema.name, message.log_time, decoded))
     return out
 
 
-def test_every_message_validates_against_its_schema(tmp_path: Path) -> None:
+def nanos(stamp: Message) -> int:
+    return int(stamp.seconds) * 1_000_000_000 + int(stamp.nanos)  # type: ignore[attr-defined]
+
+
+def test_every_message_decodes_with_its_schema(tmp_path: Path) -> None:
     world, _ = boat_world()
     path = tmp_path / "run.mcap"
-    result = world.run(2.0, record=path, record_every=4)
+    every_topic = {"/hull/wetted": 1, "/water/surface": 1, "/hull/forces": 1}
+    result = world.run(2.0, record=path, record_every=4, record_rates=every_topic)
     messages = read(path)
-    steps = len(result.time) // 4
+    steps = -(-len(result.time) // 4)
     topics = {t for t, *_ in messages}
     assert topics == {"/tf", "/hull/mesh", "/hull/wetted", "/hull/forces", "/water/surface", "/stats/body_0", "/stats/body_1"}
     names = {t: s for t, s, *_ in messages}
-    assert names["/tf"] == "foxglove.FrameTransform"
+    assert names["/tf"] == "foxglove.FrameTransforms"
     assert names["/hull/wetted"] == "foxglove.SceneUpdate"
-    assert names["/stats/body_0"] == "hull.BodyStats"
-    validators: dict[str, jsonschema.protocols.Validator] = {}
-    for topic, _, _, schema, data in messages:
-        if topic not in validators:
-            cls = jsonschema.validators.validator_for(schema)
-            cls.check_schema(schema)
-            validators[topic] = cls(schema)
-        validators[topic].validate(data)
-    assert sum(t == "/stats/body_0" for t, *_ in messages) == steps
-    times = [m[2] for m in messages]
-    assert times == sorted(times)
+    assert names["/stats/body_0"] == "bodystats.BodyStats"
+    for topic in topics - {"/hull/mesh"}:
+        assert sum(t == topic for t, *_ in messages) == steps, topic
+    # Log times rise per channel, and every message's stamps are its log time.
+    per_topic: dict[str, list[int]] = {}
+    for topic, _, log_time, m in messages:
+        per_topic.setdefault(topic, []).append(log_time)
+        if topic.startswith("/stats/"):
+            stamps = [m.timestamp]  # type: ignore[attr-defined]
+        elif topic == "/tf":
+            stamps = [t.timestamp for t in m.transforms]  # type: ignore[attr-defined]
+        else:
+            stamps = [e.timestamp for e in m.entities]  # type: ignore[attr-defined]
+        assert all(nanos(s) == log_time for s in stamps), topic
+    for topic, times in per_topic.items():
+        assert all(a < b for a, b in zip(times, times[1:])), topic
+    # The stats are the simulation's: time, heave, speed, and the water's forces.
+    stats = [m for t, _, _, m in messages if t == "/stats/body_0"]
+    assert len(stats) == steps
+    for k, m in enumerate(stats):
+        row = 4 * k  # record_every=4 records the first step, then every 4th
+        assert m.time == result.time[row]  # type: ignore[attr-defined]
+        assert m.heave == np.float32(result.position[row, 0, 1])  # type: ignore[attr-defined]
+        v = np.float32(result.linear_velocity[row, 0])
+        assert m.speed == pytest.approx(float(np.linalg.norm(v)), rel=1e-6)  # type: ignore[attr-defined]
+        assert m.force.y == np.float32(result.force[row, 0, 1])  # type: ignore[attr-defined]
+    last = stats[-1]
+    assert last.body == "body_0" and last.status == "ok"  # type: ignore[attr-defined]
+    assert last.kinds.hydrostatic.force.y > 0.0  # type: ignore[attr-defined]
 
 
 def test_recorded_poses_are_the_simulated_ones(tmp_path: Path) -> None:
     world, _ = boat_world()
     path = tmp_path / "run.mcap"
     result = world.run(1.0, record=path, compress=False)
-    transforms = [m for t, _, _, _, m in read(path) if t == "/tf"][1:]  # after map -> world
-    assert len(transforms) == 2 * len(result.time)
+    messages = read(path)
+    transforms = [m for t, _, _, m in messages if t == "/tf"]
+    assert len(transforms) == len(result.time)
     for k in range(len(result.time)):
-        for b in range(2):
-            m = transforms[2 * k + b]
-            assert m["child_frame_id"] == f"body_{b}"
-            t = m["translation"]
-            got = np.array([t["x"], t["y"], t["z"]], dtype=np.float32)
-            np.testing.assert_array_equal(got, result.position[k, b].astype(np.float32))
-    stats = [m for t, _, _, _, m in read(path) if t == "/stats/body_0"]
-    assert stats[-1]["heave"] == pytest.approx(result.position[-1, 0, 1], abs=1e-6)
-    assert stats[-1]["draft"] > 0.1
+        root, *boats = transforms[k].transforms  # type: ignore[attr-defined]
+        assert (root.parent_frame_id, root.child_frame_id) == ("map", "world")
+        assert len(boats) == 2
+        for b, m in enumerate(boats):
+            assert (m.parent_frame_id, m.child_frame_id) == ("world", f"body_{b}")
+            t, q = m.translation, m.rotation
+            np.testing.assert_array_equal(np.array([t.x, t.y, t.z], dtype=np.float32), result.position[k, b].astype(np.float32))
+            np.testing.assert_array_equal(np.array([q.x, q.y, q.z, q.w], dtype=np.float32), result.rotation[k, b].astype(np.float32))
+    stats = [m for t, _, _, m in messages if t == "/stats/body_0"]
+    assert stats[-1].heave == pytest.approx(result.position[-1, 0, 1], abs=1e-6)  # type: ignore[attr-defined]
+    assert stats[-1].draft > 0.1  # type: ignore[attr-defined]
 
 
 def test_bad_recording_arguments_raise_hull_errors(tmp_path: Path) -> None:
@@ -96,6 +125,19 @@ def test_bad_recording_arguments_raise_hull_errors(tmp_path: Path) -> None:
         (tmp_path / "dir.mcap").mkdir()
         world.run(0.1, record=tmp_path / "dir.mcap")
     assert issubclass(hull.RecordError, hull.HullError)
+    with pytest.raises(hull.ArgumentError, match="compress must be"):
+        world.run(0.1, record=tmp_path / "a.mcap", compress="gzip")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("compress", "chunks"), [(None, "lz4"), (True, "lz4"), ("zstd", "zstd"), (False, ""), ("none", "")])
+def test_the_chunks_are_compressed_as_asked(tmp_path: Path, compress: object, chunks: str) -> None:
+    world, _ = boat_world()
+    path = tmp_path / "run.mcap"
+    world.run(0.5, record=path, compress=compress)  # type: ignore[arg-type]
+    with path.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and {c.compression for c in summary.chunk_indexes} == {chunks}
+    assert sum(t == "/stats/body_0" for t, *_ in read(path)) == 30
 
 
 def test_the_first_recorded_step_is_about_the_centre_of_mass(tmp_path: Path) -> None:
@@ -114,10 +156,10 @@ def test_the_first_recorded_step_is_about_the_centre_of_mass(tmp_path: Path) -> 
     np.testing.assert_allclose(f.center_of_mass, com, atol=1e-6)
     np.testing.assert_allclose(f.torque, reference.torque, rtol=1e-5, atol=1e-2)
     assert abs(reference.torque[0]) > 1e3  # about the origin it would be another torque
-    recorded = [m for t, _, _, _, m in read(path) if t == "/stats/body_0"]
+    recorded = [m for t, _, _, m in read(path) if t == "/stats/body_0"]
     assert len(recorded) == 1
-    c = recorded[0]["center_of_mass"]
-    np.testing.assert_allclose([c["x"], c["y"], c["z"]], com, atol=1e-6)
+    c = recorded[0].center_of_mass  # type: ignore[attr-defined]
+    np.testing.assert_allclose([c.x, c.y, c.z], com, atol=1e-6)
 
 
 def test_a_recording_is_readable_after_the_run(tmp_path: Path) -> None:
@@ -137,15 +179,15 @@ def test_the_foxglove_layout_plots_recorded_fields(tmp_path: Path) -> None:
     world, _ = boat_world()
     path = tmp_path / "run.mcap"
     world.run(0.2, record=path)
-    stats = {t: m for t, _, _, _, m in read(path) if t.startswith("/stats/")}
+    stats = {t: m for t, _, _, m in read(path) if t.startswith("/stats/")}
     paths = [p["value"] for panel, config in layout["configById"].items() if panel.startswith("Plot!") for p in config["paths"]]
     assert paths
     for value in paths:
         topic, _, field = value.partition(".")
         node: object = stats[topic]
         for key in field.split("."):
-            assert isinstance(node, dict) and key in node, value
-            node = node[key]
+            assert isinstance(node, Message) and key in node.DESCRIPTOR.fields_by_name, value
+            node = getattr(node, key)
         assert isinstance(node, (int, float)), value
     assert layout["configById"]["3D!hull"]["followTf"] == "body_0"
     # One unit per plot, named in its title: a force never shares an axis with m² or m/s.
@@ -187,9 +229,13 @@ def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: P
     size = path.stat().st_size
     assert size >= 3_000_000
     messages: list[tuple[str, int, bytes]] = []
+    decoders = {}
+    factory = DecoderFactory()
     with path.open("rb") as f:
         try:
-            for _, channel, message in NonSeekingReader(f).iter_messages(log_time_order=False):
+            for schema, channel, message in NonSeekingReader(f).iter_messages(log_time_order=False):
+                if channel.topic not in decoders:
+                    decoders[channel.topic] = factory.decoder_for(channel.message_encoding, schema)
                 messages.append((channel.topic, message.log_time, message.data))
         except McapError:  # the chunk the kill cut short (its length never written): reading stops there
             pass
@@ -197,7 +243,7 @@ def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: P
     per_topic: dict[str, list[int]] = {}
     for topic, t, data in messages:
         per_topic.setdefault(topic, []).append(t)
-        json.loads(data)  # every message read is whole
+        decoders[topic](data)  # every message read is whole: it decodes
     assert {"/tf", "/stats/body_0", "/hull/wetted"} <= per_topic.keys()
     for topic, times in per_topic.items():
         assert times == sorted(times), topic
@@ -208,7 +254,7 @@ def test_a_recording_killed_mid_run_is_readable_up_to_its_last_chunk(tmp_path: P
 def test_record_rates_thin_the_heavy_topics(tmp_path: Path) -> None:
     world, _ = boat_world()
     full, thin = tmp_path / "full.mcap", tmp_path / "thin.mcap"
-    world.run(1.0, record=full)
+    world.run(1.0, record=full, record_rates={"/hull/wetted": 1, "/water/surface": 1, "/hull/forces": 1})
     world, _ = boat_world()
     result = world.run(1.0, record=thin, record_rates={"/hull/wetted": 5, "/water/surface": 10, "/hull/forces": 2})
     steps = len(result.time)

@@ -70,8 +70,8 @@ pub use propulsion::{Rudder, Thruster};
 pub use hull_core;
 pub use rapier3d;
 
-/// The crate README's code blocks (the recording one needs the `mcap` feature), compiled
-/// and run as doctests so that they cannot rot.
+/// The crate README's code blocks (the recording ones need the `live` feature), compiled
+/// and run as doctests so that they cannot rot (`scripts/test` runs them with it).
 #[doc = include_str!("../README.md")]
-#[cfg(all(doctest, feature = "mcap"))]
+#[cfg(all(doctest, feature = "live"))]
 pub struct ReadmeDoctests;

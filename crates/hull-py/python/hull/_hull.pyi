@@ -617,16 +617,30 @@ class World:
         record: Optional[Union[str, "os.PathLike[str]"]] = None,
         record_every: int = 1,
         record_water: bool = True,
-        compress: bool = True,
+        compress: Union[bool, Literal["lz4", "zstd", "none"], None] = None,
         record_rates: Optional[dict[str, int]] = None,
+        live: Union[bool, int, None] = None,
+        realtime: Optional[bool] = None,
     ) -> RunResult:
         """Runs for ``seconds`` (> 0; ``step(n)`` for whole steps); returns every body's time
         series. ``progress=True``: tqdm's bar on a terminal (``hull[progress]``), else plain
         lines with the wall-time ETA. ``record``: an MCAP file for Foxglove, written every
-        ``record_every``-th step (water patch unless ``record_water`` is false, zstd unless
-        ``compress`` is false), finished even when the run stops on an error;
-        ``record_rates`` writes the heavy topics only every n-th recorded step, e.g.
-        ``{"/hull/wetted": 10, "/water/surface": 10, "/hull/forces": 2}``."""
+        ``record_every``-th step (water patch unless ``record_water`` is false; LZ4 chunks, or
+        ``compress="zstd"`` for smaller files, ``False`` for none), finished even when the run
+        stops on an error;
+        ``record_rates`` writes the heavy topics only every n-th recorded step (by default
+        ``{"/hull/wetted": 6, "/water/surface": 6, "/hull/forces": 2}``; 1 for every step). ``live``: True
+        (port 8765) or a port streams the same topics to the Foxglove app during the run (a
+        world ``serve``d streams every run); ``realtime`` paces the run to the wall clock, on
+        by default when live."""
+    def serve(self, port: int = 8765, *, host: str = "127.0.0.1") -> str:
+        """Serves the live view until ``stop_serving``: every run streams to the Foxglove app
+        connected to the returned ``ws://host:port`` (also written to ``sys.stderr``); port 0
+        picks a free one."""
+    def stop_serving(self) -> None: ...
+    @property
+    def live_url(self) -> Optional[str]:
+        """``ws://host:port`` of the live view ``serve`` started, or None."""
     @property
     def time(self) -> float: ...
     @property
