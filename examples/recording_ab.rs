@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example recording_ab` prints each variant's median time per step
 //! and the median of its per-round ratios to the run without recording, and the bytes per
-//! body-step.
+//! body-step, and for the defaults the bytes per body-step of each topic.
 
 use std::io::Cursor;
 use std::time::Instant;
@@ -31,8 +31,9 @@ fn main() {
             "transforms, stats, meshes",
             Some(RecordOptions { rates: light, water_patch: None, ..RecordOptions::default() }),
         ),
-        ("defaults", Some(RecordOptions::default())),
-        ("defaults, uncompressed", Some(RecordOptions { compression: Compression::None, ..RecordOptions::default() })),
+        ("defaults (uncompressed)", Some(RecordOptions::default())),
+        ("defaults, LZ4", Some(RecordOptions { compression: Compression::Lz4, ..RecordOptions::default() })),
+        ("defaults, zstd", Some(RecordOptions { compression: Compression::Zstd, ..RecordOptions::default() })),
         ("every topic every step", Some(RecordOptions { rates: TopicRates::ALL, ..RecordOptions::default() })),
     ];
     // `-- NAME` runs the variant named (and `off`) only: for instruction counts under
@@ -48,6 +49,7 @@ fn main() {
     let mut ratios = vec![Vec::new(); variants.len()];
     let mut bytes = vec![0.0; variants.len()];
     let mut clock = vec![0.0f64; variants.len()];
+    let mut topics = std::collections::BTreeMap::<String, usize>::new();
     // `HULL_ROUNDS=1` for a run under callgrind.
     let rounds = std::env::var("HULL_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(ROUNDS);
     for _ in 0..rounds {
@@ -65,7 +67,15 @@ fn main() {
                 }
             }
             if let Some(r) = recorder {
-                bytes[k] = r.finish().expect("finished").into_inner().len() as f64 / (STEPS * BOATS) as f64;
+                let file = r.finish().expect("finished").into_inner();
+                bytes[k] = file.len() as f64 / (STEPS * BOATS) as f64;
+                if variants[k].0.starts_with("defaults (") {
+                    topics.clear();
+                    for message in mcap::MessageStream::new(&file).expect("an MCAP file") {
+                        let message = message.expect("a message");
+                        *topics.entry(message.channel.topic.clone()).or_default() += message.data.len();
+                    }
+                }
             }
             round.push(t0.elapsed().as_secs_f64() / STEPS as f64);
         }
@@ -81,5 +91,14 @@ fn main() {
             median(ratios[k].clone()),
             bytes[k] / 1e3
         );
+    }
+    // The statistics' topics (one per body) as one.
+    let mut grouped = std::collections::BTreeMap::<String, usize>::new();
+    for (topic, n) in topics {
+        let topic = if topic.starts_with("/stats/") { "/stats/*".to_owned() } else { topic };
+        *grouped.entry(topic).or_default() += n;
+    }
+    for (topic, n) in grouped {
+        println!("  defaults: {topic:24} {:6.2} kB/body-step", n as f64 / (STEPS * BOATS) as f64 / 1e3);
     }
 }

@@ -141,6 +141,18 @@ fn stamp_nanos(v: &Value) -> u64 {
         + v["nanos"].as_i64().unwrap() as u64
 }
 
+/// A decoded primitive's points and indices (a triangle or line list).
+fn indexed_points(primitive: &Value) -> (Vec<[f64; 3]>, Vec<usize>) {
+    let points = primitive["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| ["x", "y", "z"].map(|c| p[c].as_f64().unwrap()))
+        .collect();
+    let indices = primitive["indices"].as_array().unwrap().iter().map(|i| i.as_u64().unwrap() as usize).collect();
+    (points, indices)
+}
+
 #[test]
 fn a_recording_reads_back_as_simulated() {
     let steps = 90;
@@ -250,18 +262,10 @@ fn a_recording_reads_back_as_simulated() {
     assert!(count >= 5, "{count} arrows");
     assert_eq!(last_stats["status"], "ok");
     // Wetted triangles come in threes of indices into shared corners, and their area is the
-    // wetted area the statistics of the same step give; waterline points in pairs (LINE_LIST).
+    // wetted area the statistics of the same step give.
     let (_, _, wet_time, wetted) = all.iter().rev().find(|(t, ..)| t == topics::WETTED).unwrap();
     for entity in wetted["entities"].as_array().unwrap() {
-        let list = &entity["triangles"][0];
-        let points: Vec<[f64; 3]> = list["points"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| ["x", "y", "z"].map(|c| p[c].as_f64().unwrap()))
-            .collect();
-        let indices: Vec<usize> =
-            list["indices"].as_array().unwrap().iter().map(|i| i.as_u64().unwrap() as usize).collect();
+        let (points, indices) = indexed_points(&entity["triangles"][0]);
         assert!(!points.is_empty(), "the boats keep their pieces");
         assert!(indices.len().is_multiple_of(3) && indices.iter().all(|&i| i < points.len()));
         assert!(
@@ -283,8 +287,16 @@ fn a_recording_reads_back_as_simulated() {
         let stats = &all.iter().find(|(t, _, time, _)| t == &format!("/stats/{body}") && time == wet_time).unwrap().3;
         let recorded = stats["wetted_area"].as_f64().unwrap();
         assert!((area - recorded).abs() <= 1e-4 * recorded, "{body}: triangles {area} m², stats {recorded} m²");
+        // The waterline: pairs of indices into points shared by neighbouring segments, as
+        // long as the statistics say.
         assert_eq!(entity["lines"][0]["type"], 2);
-        assert_eq!(entity["lines"][0]["points"].as_array().unwrap().len() % 2, 0);
+        let (ends, pairs) = indexed_points(&entity["lines"][0]);
+        assert!(pairs.len().is_multiple_of(2) && pairs.iter().all(|&i| i < ends.len()));
+        assert!(ends.len() < pairs.len(), "segments share their ends: {} points, {} indices", ends.len(), pairs.len());
+        let length: f64 =
+            pairs.chunks(2).map(|s| (0..3).map(|c| (ends[s[1]][c] - ends[s[0]][c]).powi(2)).sum::<f64>().sqrt()).sum();
+        let recorded = stats["waterline_length"].as_f64().unwrap();
+        assert!((length - recorded).abs() <= 1e-4 * recorded, "{body}: waterline {length} m, stats {recorded} m");
     }
     // The water patch lies on the surface.
     let water = waves();
@@ -306,7 +318,7 @@ fn the_same_run_gives_the_same_bytes_in_every_compression() {
         a
     };
     let (lz4, zstd, plain) = (every(Compression::Lz4), every(Compression::Zstd), every(Compression::None));
-    assert_eq!(RecordOptions::default().compression, Compression::Lz4);
+    assert_eq!(RecordOptions::default().compression, Compression::None);
     // Each reads back to the same messages.
     let (m_lz4, m_zstd, m_plain) = (messages(&lz4.bytes), messages(&zstd.bytes), messages(&plain.bytes));
     assert!(m_lz4 == m_plain && m_zstd == m_plain, "the messages do not depend on the compression");

@@ -187,9 +187,9 @@ fn start_live(py: Python<'_>, host: &str, port: u16) -> PyResult<LiveServer> {
     Ok(server)
 }
 
-/// `compress=`: `None` or `True` (LZ4), `False`, `"lz4"`, `"zstd"` or `"none"`.
+/// `compress=`: `None` or `False` (uncompressed), `True` (LZ4), `"lz4"`, `"zstd"` or `"none"`.
 fn compression(compress: Option<&Bound<'_, PyAny>>) -> PyResult<Compression> {
-    let Some(compress) = compress else { return Ok(Compression::Lz4) };
+    let Some(compress) = compress else { return Ok(Compression::None) };
     if let Ok(on) = compress.cast::<pyo3::types::PyBool>() {
         return Ok(if on.is_true() { Compression::Lz4 } else { Compression::None });
     }
@@ -467,8 +467,8 @@ impl World {
     /// installed (`hull[progress]`), else a plain bar; to a file or a pipe, a line every tenth
     /// of the run, without `\r` redraws. With `record`, a path, the run is written to an MCAP
     /// file for Foxglove (every `record_every`-th step, the water patch around each body
-    /// unless `record_water` is false; chunks LZ4-compressed, or `compress="zstd"` for smaller
-    /// files, `False` for none); the file
+    /// unless `record_water` is false; chunks uncompressed, the cheapest to write, or
+    /// `compress=True` / `"lz4"` for files 2.4× smaller, `"zstd"` for the smallest); the file
     /// is finished even if the run stops on an error. `record_rates` writes the heavy topics
     /// (`"/hull/wetted"`, `"/hull/forces"`, `"/water/surface"`) only every n-th recorded step:
     /// a dict of topic to n (by default 6, 2 and 6: the wetted triangles and the water patch

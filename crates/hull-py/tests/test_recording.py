@@ -129,7 +129,7 @@ def test_bad_recording_arguments_raise_hull_errors(tmp_path: Path) -> None:
         world.run(0.1, record=tmp_path / "a.mcap", compress="gzip")  # type: ignore[arg-type]
 
 
-@pytest.mark.parametrize(("compress", "chunks"), [(None, "lz4"), (True, "lz4"), ("zstd", "zstd"), (False, ""), ("none", "")])
+@pytest.mark.parametrize(("compress", "chunks"), [(None, ""), (True, "lz4"), ("lz4", "lz4"), ("zstd", "zstd"), (False, ""), ("none", "")])
 def test_the_chunks_are_compressed_as_asked(tmp_path: Path, compress: object, chunks: str) -> None:
     world, _ = boat_world()
     path = tmp_path / "run.mcap"

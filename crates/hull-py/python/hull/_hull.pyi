@@ -625,8 +625,9 @@ class World:
         """Runs for ``seconds`` (> 0; ``step(n)`` for whole steps); returns every body's time
         series. ``progress=True``: tqdm's bar on a terminal (``hull[progress]``), else plain
         lines with the wall-time ETA. ``record``: an MCAP file for Foxglove, written every
-        ``record_every``-th step (water patch unless ``record_water`` is false; LZ4 chunks, or
-        ``compress="zstd"`` for smaller files, ``False`` for none), finished even when the run
+        ``record_every``-th step (water patch unless ``record_water`` is false; chunks uncompressed,
+        the cheapest to write, or ``compress=True``/``"lz4"`` for files 2.4× smaller, ``"zstd"``
+        for the smallest), finished even when the run
         stops on an error;
         ``record_rates`` writes the heavy topics only every n-th recorded step (by default
         ``{"/hull/wetted": 6, "/water/surface": 6, "/hull/forces": 2}``; 1 for every step). ``live``: True

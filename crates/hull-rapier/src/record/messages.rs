@@ -6,12 +6,15 @@
 //! hull sends thousands of points per step, and the points of one step are the capacity of
 //! the next.
 
+use foxglove::Schema;
+use foxglove::bytes::BufMut;
 use foxglove::messages::{FrameTransform, Quaternion, Timestamp, Vector3 as FgVector3};
 use hull_core::nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use hull_core::water::{QUERY_LANES, WaterSurface};
 use hull_core::{ForceBreakdown, ForceKind, Wrench};
+use rustc_hash::FxHashMap;
 
-use super::wire::{Arrow, Entity, Segments, Triangles, Update, WirePose};
+use super::wire::{Arrow, Entity, Segments, Triangles, Update, WirePose, put_varint, varint_len};
 use super::{WORLD_FRAME, WaterPatch};
 use crate::floating::FloatingBody;
 
@@ -53,6 +56,8 @@ pub(super) struct Scene {
     grid: Samples,
     /// Per hull vertex, its point in the wetted triangle list (`u32::MAX`: not yet).
     slots: Vec<u32>,
+    /// The points written so far by their bits, for the points that are no hull vertex.
+    shared: FxHashMap<[u32; 3], u32>,
 }
 
 /// Points and the water's heights under them.
@@ -124,16 +129,19 @@ pub(super) fn mesh(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBod
 
 /// The submerged triangles and the waterline (a line list), world frame.
 ///
-/// The triangles submerged whole share their corners, the hull's vertices: each vertex is
-/// written once and the triangles index it, a third of the bytes of three corners each. The
-/// pieces cut at the waterline (a corner at depth zero) keep corners of their own.
+/// Each point is written once and the triangles and segments index it, about a third of
+/// the bytes of three corners each. The triangles submerged whole share the hull's
+/// vertices, found by vertex index. The pieces cut at the waterline share their points by
+/// value: a waterline point is computed from its edge's two vertices alone, so the two
+/// triangles of the edge (and the two pieces of a cut quadrilateral) have it bit for bit.
 pub(super) fn wetted(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBody) {
     let id = format!("{name}/wetted");
     let g = body.forces().center_of_mass;
     let vertices: usize = body.parts().iter().map(|p| p.mesh().vertices().len()).sum();
-    let mut slots = std::mem::take(&mut scene.slots);
+    let (mut slots, mut shared) = (std::mem::take(&mut scene.slots), std::mem::take(&mut scene.shared));
     slots.clear();
     slots.resize(vertices, u32::MAX);
+    shared.clear();
     let e = scene.next(nanos, WORLD_FRAME, &id);
     let t = triangle_list(e, [0.1, 0.35, 0.9, 0.7]);
     let mut base = 0usize;
@@ -143,30 +151,40 @@ pub(super) fn wetted(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingB
             let whole = piece.depths.iter().all(|&d| d > 0.0);
             for (k, c) in piece.points.iter().enumerate() {
                 let world = [g.x + c.x, g.y + c.y, g.z + c.z];
-                let slot =
-                    if whole { Some(&mut slots[base + triangles[piece.source as usize][k] as usize]) } else { None };
-                match slot {
-                    Some(slot) if *slot != u32::MAX => t.indices.push(*slot),
-                    slot => {
-                        let at = t.points.len() as u32;
-                        if let Some(slot) = slot {
-                            *slot = at;
-                        }
-                        t.points.push(world);
-                        t.indices.push(at);
+                let next = t.points.len() as u32;
+                let at = if whole {
+                    let slot = &mut slots[base + triangles[piece.source as usize][k] as usize];
+                    if *slot == u32::MAX {
+                        *slot = next;
                     }
+                    *slot
+                } else {
+                    *shared.entry(world.map(f32::to_bits)).or_insert(next)
+                };
+                if at == next {
+                    t.points.push(world);
                 }
+                t.indices.push(at);
             }
         }
         base += part.mesh().vertices().len();
     }
-    // Each pair of points is one waterline segment.
+    // Each pair of indices is one waterline segment; neighbouring segments share their end.
     let line = e.segments.get_or_insert_with(Segments::default);
     line.points.clear();
-    line.points.extend(body.waterline_ws().flatten().map(|p| xyz(&p)));
+    line.indices.clear();
+    shared.clear();
+    for p in body.waterline_ws().flatten() {
+        let (world, next) = (xyz(&p), line.points.len() as u32);
+        let at = *shared.entry(world.map(f32::to_bits)).or_insert(next);
+        if at == next {
+            line.points.push(world);
+        }
+        line.indices.push(at);
+    }
     line.thickness = 3.0;
     line.color = [1.0, 0.2, 0.1, 1.0];
-    scene.slots = slots;
+    (scene.slots, scene.shared) = (slots, shared);
 }
 
 /// The colour of each force kind's arrow. A kind added to hull-core after this list gets
@@ -274,18 +292,35 @@ pub(super) fn water<S: WaterSurface<f32> + ?Sized>(
     scene.grid = grid;
 }
 
+/// A vector of the statistics, in single precision as the simulation computes it (half
+/// the bytes of `foxglove.Vector3`'s doubles, in a message sent every step): m, m/s, N or
+/// N·m by field.
+#[derive(Clone, Copy, Debug, Default, PartialEq, foxglove::Encode)]
+#[allow(missing_docs)]
+pub struct Vec3 {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+}
+
+impl From<&Vector3<f32>> for Vec3 {
+    fn from(v: &Vector3<f32>) -> Self {
+        Self { x: v.x, y: v.y, z: v.z }
+    }
+}
+
 /// A force and a torque, world frame: N and N·m.
 #[derive(Clone, Debug, Default, PartialEq, foxglove::Encode)]
 pub struct WrenchStats {
     /// N.
-    pub force: FgVector3,
+    pub force: Vec3,
     /// About the centre of mass, N·m.
-    pub torque: FgVector3,
+    pub torque: Vec3,
 }
 
 impl From<&Wrench<f32>> for WrenchStats {
     fn from(w: &Wrench<f32>) -> Self {
-        Self { force: vector(&w.force), torque: vector(&w.torque) }
+        Self { force: Vec3::from(&w.force), torque: Vec3::from(&w.torque) }
     }
 }
 
@@ -336,9 +371,9 @@ pub struct BodyStats {
     /// `"ok"`, or why the last update skipped the body.
     pub status: String,
     /// The body origin, m.
-    pub position: FgVector3,
+    pub position: Vec3,
     /// m.
-    pub center_of_mass: FgVector3,
+    pub center_of_mass: Vec3,
     /// Height of the body origin, world Y, m.
     pub heave: f32,
     /// Rotation about the body's X axis, rad (`R = R_y(yaw) R_z(pitch) R_x(roll)`).
@@ -348,7 +383,7 @@ pub struct BodyStats {
     /// Heading about world Y, rad.
     pub yaw: f32,
     /// Linear velocity of the body, m/s.
-    pub velocity: FgVector3,
+    pub velocity: Vec3,
     /// m/s.
     pub speed: f32,
     /// Deepest submerged point below the surface, m.
@@ -365,11 +400,194 @@ pub struct BodyStats {
     /// Wetted over hull area of the first hull.
     pub submerged_area_ratio: f32,
     /// Total force applied to the body, N.
-    pub force: FgVector3,
+    pub force: Vec3,
     /// Total torque about the centre of mass, N·m.
-    pub torque: FgVector3,
+    pub torque: Vec3,
     /// Thrusters and rudders.
     pub propulsion: WrenchStats,
     /// The water's force per kind.
     pub kinds: ForceKinds,
+}
+
+/// A [`BodyStats`] encoded in one pass, to the bytes its derived encoding writes (every
+/// field in order, zeros too; the test below compares them). The derive measures each nested
+/// message again at every level above it, about ten times the work, in a message sent per
+/// body and step.
+pub(super) struct StatsWire(pub(super) BodyStats);
+
+/// Protobuf wire types.
+const FIXED64: u32 = 1;
+const LEN: u32 = 2;
+const FIXED32: u32 = 5;
+const VARINT: u32 = 0;
+
+/// `Vec3`: three tagged floats.
+const VEC3_LEN: usize = 3 * 5;
+/// `WrenchStats`: two `Vec3`s.
+const WRENCH_LEN: usize = 2 * (2 + VEC3_LEN);
+/// `ForceKinds`: eight `WrenchStats`.
+const KINDS_LEN: usize = 8 * (2 + WRENCH_LEN);
+
+fn put_tag(buf: &mut impl BufMut, field: u32, wire: u32) {
+    put_varint(buf, u64::from((field << 3) | wire));
+}
+
+fn put_float(buf: &mut impl BufMut, field: u32, x: f32) {
+    put_tag(buf, field, FIXED32);
+    buf.put_f32_le(x);
+}
+
+fn put_vec3(buf: &mut impl BufMut, field: u32, v: &Vec3) {
+    put_tag(buf, field, LEN);
+    buf.put_u8(VEC3_LEN as u8);
+    put_float(buf, 1, v.x);
+    put_float(buf, 2, v.y);
+    put_float(buf, 3, v.z);
+}
+
+fn put_wrench(buf: &mut impl BufMut, field: u32, w: &WrenchStats) {
+    put_tag(buf, field, LEN);
+    buf.put_u8(WRENCH_LEN as u8);
+    put_vec3(buf, 1, &w.force);
+    put_vec3(buf, 2, &w.torque);
+}
+
+fn put_string(buf: &mut impl BufMut, field: u32, s: &str) {
+    put_tag(buf, field, LEN);
+    put_varint(buf, s.len() as u64);
+    buf.put_slice(s.as_bytes());
+}
+
+impl StatsWire {
+    /// The bytes of every field but the timestamp, the two strings and the triangle count
+    /// (fields from 16 on take two-byte tags).
+    const FIXED_LEN: usize = (1 + 8) // time
+        + 3 * (1 + 1 + VEC3_LEN) // position, centre of mass, velocity (fields 5, 6, 11)
+        + 4 * 5 // heave, roll, pitch, yaw
+        + 4 * 5 + 6 // speed, draft, the areas (12–15), the waterline length (16)
+        + 6 // the submerged area ratio (18)
+        + 2 * (2 + 1 + VEC3_LEN) // force, torque (19, 20)
+        + (2 + 1 + WRENCH_LEN) // propulsion (21)
+        + (2 + 2 + KINDS_LEN); // kinds (22)
+
+    fn string_len(s: &str) -> usize {
+        1 + varint_len(s.len() as u64) + s.len()
+    }
+}
+
+impl foxglove::Encode for StatsWire {
+    type Error = std::convert::Infallible;
+
+    fn get_schema() -> Option<Schema> {
+        <BodyStats as foxglove::Encode>::get_schema()
+    }
+
+    fn get_message_encoding() -> String {
+        <BodyStats as foxglove::Encode>::get_message_encoding()
+    }
+
+    fn encode(&self, buf: &mut impl BufMut) -> Result<(), Self::Error> {
+        let s = &self.0;
+        foxglove::protobuf::ProtobufField::write_tagged(&s.timestamp, 1, buf);
+        put_tag(buf, 2, FIXED64);
+        buf.put_f64_le(s.time);
+        put_string(buf, 3, &s.body);
+        put_string(buf, 4, &s.status);
+        put_vec3(buf, 5, &s.position);
+        put_vec3(buf, 6, &s.center_of_mass);
+        for (field, x) in [(7, s.heave), (8, s.roll), (9, s.pitch), (10, s.yaw)] {
+            put_float(buf, field, x);
+        }
+        put_vec3(buf, 11, &s.velocity);
+        let areas = [s.speed, s.draft, s.wetted_area, s.hull_area, s.waterline_length];
+        for (field, x) in (12..).zip(areas) {
+            put_float(buf, field, x);
+        }
+        put_tag(buf, 17, VARINT);
+        put_varint(buf, u64::from(s.submerged_triangles));
+        put_float(buf, 18, s.submerged_area_ratio);
+        put_vec3(buf, 19, &s.force);
+        put_vec3(buf, 20, &s.torque);
+        put_wrench(buf, 21, &s.propulsion);
+        put_tag(buf, 22, LEN);
+        put_varint(buf, KINDS_LEN as u64);
+        let k = &s.kinds;
+        let kinds =
+            [&k.hydrostatic, &k.damping, &k.viscous, &k.pressure_drag, &k.suction, &k.slamming, &k.air, &k.radiation];
+        for (field, w) in (1..).zip(kinds) {
+            put_wrench(buf, field, w);
+        }
+        Ok(())
+    }
+
+    fn encoded_len(&self) -> Option<usize> {
+        let s = &self.0;
+        let stamp = foxglove::protobuf::ProtobufField::encoded_len_tagged(&s.timestamp, 1);
+        Some(
+            stamp
+                + Self::string_len(&s.body)
+                + Self::string_len(&s.status)
+                + 2
+                + varint_len(u64::from(s.submerged_triangles))
+                + Self::FIXED_LEN,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use foxglove::Encode;
+
+    fn stats(seed: f32) -> BodyStats {
+        let v = |k: f32| Vec3 { x: seed * k, y: -1.5 * seed + k, z: if k > 3.0 { 0.0 } else { 1e-30 * k } };
+        let w = |k: f32| WrenchStats { force: v(k), torque: v(k + 0.5) };
+        BodyStats {
+            timestamp: timestamp((seed.abs() * 1e9) as u64),
+            time: f64::from(seed) * 0.1,
+            body: "boat_ünïcode".repeat(seed.abs() as usize % 20),
+            status: if seed > 0.0 { "ok".into() } else { "skipped: the body's state is not finite".into() },
+            position: v(1.0),
+            center_of_mass: v(2.0),
+            heave: seed,
+            roll: -seed,
+            pitch: f32::MIN_POSITIVE,
+            yaw: f32::INFINITY,
+            velocity: v(3.0),
+            speed: 0.0,
+            draft: f32::NAN,
+            wetted_area: 12.5,
+            hull_area: 30.0,
+            waterline_length: -0.0,
+            submerged_triangles: (seed.abs() * 1e5) as u32,
+            submerged_area_ratio: 0.4,
+            force: v(4.0),
+            torque: v(5.0),
+            propulsion: w(6.0),
+            kinds: ForceKinds {
+                hydrostatic: w(7.0),
+                damping: w(8.0),
+                viscous: w(9.0),
+                pressure_drag: w(10.0),
+                suction: w(11.0),
+                slamming: w(12.0),
+                air: w(13.0),
+                radiation: w(14.0),
+            },
+        }
+    }
+
+    #[test]
+    fn statistics_encode_to_the_derives_bytes() {
+        for seed in [0.0, 1.0, -3.25, 17.5, 1e6, -4.0e9] {
+            let s = stats(seed);
+            let (mut ours, mut derived) = (Vec::new(), Vec::new());
+            let wire = StatsWire(s.clone());
+            wire.encode(&mut ours).unwrap();
+            s.encode(&mut derived).unwrap();
+            assert_eq!(ours, derived, "seed {seed}");
+            assert_eq!(wire.encoded_len(), Some(ours.len()), "seed {seed}");
+        }
+        assert_eq!(StatsWire::get_schema(), BodyStats::get_schema());
+    }
 }

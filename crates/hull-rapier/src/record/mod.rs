@@ -32,9 +32,14 @@
 //! ## Size and cost
 //!
 //! BENCHMARKS.md measures both. The wetted triangles dominate for large hulls: a protobuf
-//! `Point3` of three doubles (29 bytes) per hull vertex under water, shared by the triangles
-//! submerged whole through 4-byte indices, and three per piece cut at the waterline; then the
-//! water patch. Chunks are LZ4-compressed by default ([`Compression`]).
+//! `Point3` of three doubles (29 bytes) per point, each written once and indexed by the
+//! triangles (4 bytes an index): the hull's vertices under water, and the points the
+//! waterline cuts; then the water patch.
+//!
+//! Chunks are uncompressed by default ([`Compression`]): compressing costs more than
+//! everything else the recorder does (LZ4 runs at about 600 MB/s, on 70 kB a step for ten
+//! boats), and a file can be compressed after the run (`mcap compress`, or
+//! [`Compression::Lz4`] / [`Compression::Zstd`] here, for files 2.4× and 3.8× smaller).
 //!
 //! ## Finishing
 //!
@@ -70,7 +75,7 @@ mod wire;
 
 #[cfg(feature = "live")]
 pub use live::{LiveOptions, LiveServer};
-pub use messages::{BodyStats, ForceKinds, WrenchStats};
+pub use messages::{BodyStats, ForceKinds, Vec3, WrenchStats};
 
 /// The water patch drawn around each body.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +100,7 @@ pub struct RecordOptions {
     /// Record at every `every`-th call of [`Recorder::record`] (the first call always
     /// records). 1 records every step.
     pub every: u32,
-    /// How the file's chunks are compressed: LZ4 by default.
+    /// How the file's chunks are compressed: not at all by default (the cheapest to write).
     pub compression: Compression,
     /// The water surface around each body; `None` writes none.
     pub water_patch: Option<WaterPatch>,
@@ -138,7 +143,7 @@ impl Default for RecordOptions {
     fn default() -> Self {
         Self {
             every: 1,
-            compression: Compression::Lz4,
+            compression: Compression::None,
             water_patch: Some(WaterPatch::default()),
             arrow_scale: None,
             rates: TopicRates::default(),
@@ -146,16 +151,18 @@ impl Default for RecordOptions {
     }
 }
 
-/// The compression of a recording's chunks (the Foxglove app reads all three).
+/// The compression of a recording's chunks (the Foxglove app reads all three). The
+/// figures are BENCHMARKS.md's, ten boats in a sea at the default rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Compression {
-    /// None: the largest files, no compression work.
-    None,
-    /// LZ4 (the default): the cheaper to write; larger files than zstd (BENCHMARKS.md).
+    /// None (the default): the largest files (7.2 kB per body and step), no compression
+    /// work (1.12× the run without recording).
     #[default]
+    None,
+    /// LZ4: files 2.4× smaller, at 1.32× the run.
     Lz4,
-    /// zstd: the smallest files, at the most cost per recorded step (BENCHMARKS.md).
+    /// zstd: the smallest files, 3.8× smaller, at 1.41× the run.
     Zstd,
 }
 
@@ -378,7 +385,7 @@ pub struct Recorder<W: Write + Seek + Send + 'static> {
 /// Per body: its name, stats channel and arrow scale.
 struct BodyChannel {
     name: String,
-    stats: Typed<BodyStats>,
+    stats: Typed<messages::StatsWire>,
     arrow_scale: f32,
 }
 
@@ -532,7 +539,7 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
             }
             let draft = draft(body, &pose, water, time as f32);
             let stats = stats_message(nanos, time, name, &pose, &velocity, draft, body);
-            channel.stats.log(&stats, nanos, &mut self.buffer, None)?;
+            channel.stats.log(&messages::StatsWire(stats), nanos, &mut self.buffer, None)?;
         }
         let meshes = self.meshes.finish();
         if !meshes.entities.is_empty() {
@@ -717,13 +724,13 @@ fn stats_message(
         time,
         body: name.to_owned(),
         status,
-        position: messages::vector(&pose.translation.vector),
-        center_of_mass: messages::vector(&forces.center_of_mass.coords),
+        position: Vec3::from(&pose.translation.vector),
+        center_of_mass: Vec3::from(&forces.center_of_mass.coords),
         heave: pose.translation.vector.y,
         roll,
         pitch,
         yaw,
-        velocity: messages::vector(velocity),
+        velocity: Vec3::from(velocity),
         speed: velocity.norm(),
         draft,
         wetted_area: forces.wetted_area,
@@ -731,8 +738,8 @@ fn stats_message(
         waterline_length: forces.waterline_length,
         submerged_triangles: u32::try_from(submerged).unwrap_or(u32::MAX),
         submerged_area_ratio: ratio,
-        force: messages::vector(&forces.force),
-        torque: messages::vector(&forces.torque),
+        force: Vec3::from(&forces.force),
+        torque: Vec3::from(&forces.torque),
         propulsion: WrenchStats::from(&forces.propulsion),
         kinds: ForceKinds::from(&forces.breakdown),
     }

@@ -26,7 +26,7 @@ const VARINT: u8 = 0;
 const FIXED64: u8 = 1;
 const LEN: u8 = 2;
 
-fn varint_len(mut v: u64) -> usize {
+pub(super) fn varint_len(mut v: u64) -> usize {
     let mut n = 1;
     while v >= 0x80 {
         v >>= 7;
@@ -35,7 +35,7 @@ fn varint_len(mut v: u64) -> usize {
     n
 }
 
-fn put_varint(buf: &mut impl BufMut, mut v: u64) {
+pub(super) fn put_varint(buf: &mut impl BufMut, mut v: u64) {
     while v >= 0x80 {
         buf.put_u8((v as u8) | 0x80);
         v >>= 7;
@@ -80,6 +80,12 @@ fn put_xyzw(buf: &mut impl BufMut, [x, y, z, w]: [f64; 4]) {
     put_double(buf, 4, w);
 }
 
+/// A `Quaternion` or `Color` (four doubles, `x y z w` or `r g b a`) as field `field`.
+fn put_xyzw_field(buf: &mut impl BufMut, field: u8, v: [f32; 4]) {
+    put_len(buf, field, XYZW_LEN);
+    put_xyzw(buf, widen(v));
+}
+
 fn widen<const N: usize>(v: [f32; N]) -> [f64; N] {
     v.map(f64::from)
 }
@@ -98,8 +104,7 @@ impl WirePose {
         put_len(buf, field, POSE_LEN);
         put_len(buf, 1, XYZ_LEN);
         put_xyz(buf, widen(self.position));
-        put_len(buf, 2, XYZW_LEN);
-        put_xyzw(buf, widen(self.orientation));
+        put_xyzw_field(buf, 2, self.orientation);
     }
 }
 
@@ -193,24 +198,24 @@ impl Triangles {
     fn put(&self, buf: &mut impl BufMut) {
         WirePose::IDENTITY.put(buf, 1);
         self.points.put(buf);
-        put_len(buf, 3, XYZW_LEN);
-        put_xyzw(buf, widen(self.color));
+        put_xyzw_field(buf, 3, self.color);
         put_indices(buf, 5, &self.indices);
     }
 }
 
-/// A `LinePrimitive` of type LINE_LIST (each pair of points a segment), identity pose,
-/// scale-invariant thickness in pixels.
+/// A `LinePrimitive` of type LINE_LIST (each pair of points a segment, or of indices into
+/// them when there are indices), identity pose, scale-invariant thickness in pixels.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Segments {
     pub(super) points: Points,
+    pub(super) indices: Vec<u32>,
     pub(super) thickness: f32,
     pub(super) color: [f32; 4],
 }
 
 impl Default for Segments {
     fn default() -> Self {
-        Self { points: Points::new(5), thickness: 1.0, color: [1.0; 4] }
+        Self { points: Points::new(5), indices: Vec::new(), thickness: 1.0, color: [1.0; 4] }
     }
 }
 
@@ -219,7 +224,12 @@ const LINE_LIST: u64 = 2;
 
 impl Segments {
     fn len(&self) -> usize {
-        2 + field_len(POSE_LEN) + 9 + 2 + self.points.len() * POINT_RECORD + field_len(XYZW_LEN)
+        2 + field_len(POSE_LEN)
+            + 9
+            + 2
+            + self.points.len() * POINT_RECORD
+            + field_len(XYZW_LEN)
+            + indices_len(&self.indices)
     }
 
     fn put(&self, buf: &mut impl BufMut) {
@@ -230,8 +240,8 @@ impl Segments {
         buf.put_u8(tag(4, VARINT));
         buf.put_u8(1);
         self.points.put(buf);
-        put_len(buf, 6, XYZW_LEN);
-        put_xyzw(buf, widen(self.color));
+        put_xyzw_field(buf, 6, self.color);
+        put_indices(buf, 8, &self.indices);
     }
 }
 
@@ -255,8 +265,7 @@ impl Arrow {
         put_double(buf, 3, f64::from(self.shaft_diameter));
         put_double(buf, 4, f64::from(self.head_length));
         put_double(buf, 5, f64::from(self.head_diameter));
-        put_len(buf, 6, XYZW_LEN);
-        put_xyzw(buf, widen(self.color));
+        put_xyzw_field(buf, 6, self.color);
     }
 }
 
@@ -419,6 +428,7 @@ mod tests {
                         scale_invariant: true,
                         points: fg_points(&s.points),
                         color: fg_color(s.color),
+                        indices: s.indices.clone(),
                         ..LinePrimitive::default()
                     })
                     .collect(),
@@ -468,6 +478,7 @@ mod tests {
                     arrows: vec![],
                     segments: Some(Segments {
                         points: points(5, [[0.5, 0.0, 0.25]; 8]),
+                        indices: vec![0, 1, 1, 7, 7, 300],
                         thickness: 3.0,
                         color: [1.0, 0.2, 0.1, 1.0],
                     }),
