@@ -3,7 +3,7 @@
 //! on the benches' hulls, the error falls about fourfold per halving of the spacing, and the
 //! step falls back to the direct sums (to the bit) where the grid would not pay.
 
-use hull_core::nalgebra::{Point3, Vector3};
+use hull_core::nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use hull_core::water::{
     AiryWaves, SampleRegion, SeaState, WaterSurface, WaveComponent, WavePressure, WaveSampling, WithCurrent,
 };
@@ -97,25 +97,49 @@ fn grid<T: Real>(waves: &Waves<T>, cells: u16) -> Waves<T> {
     waves.clone().with_sampling(WaveSampling::grid(cells).unwrap()).unwrap()
 }
 
-/// Whether the step samples `waves` on a grid for `hull` at `pose` (the region the step uses).
-fn samples<T: Real>(waves: &Waves<T>, hull: &OwnedHull<T>, pose: &BodyPose<T>, velocity: bool) -> bool {
-    let (lo, hi) = (hull.as_hull().properties().bounds_min, hull.as_hull().properties().bounds_max);
-    let corners = (0..8).map(|c| {
-        let p = Point3::new(
-            if c & 1 == 0 { lo.x } else { hi.x },
-            if c & 2 == 0 { lo.y } else { hi.y },
-            if c & 4 == 0 { lo.z } else { hi.z },
-        );
-        pose.position * p
-    });
+/// The region of a grid turned to `heading` covering the world points `corners`.
+fn region_around<T: Real>(
+    corners: impl IntoIterator<Item = Point3<T>>,
+    heading: [T; 2],
+    points: usize,
+    velocity: bool,
+) -> SampleRegion<T> {
     let (mut min, mut max) =
         (Point3::from(Vector3::repeat(T::lit(1e30))), Point3::from(Vector3::repeat(T::lit(-1e30))));
     for p in corners {
-        min = min.inf(&p);
-        max = max.sup(&p);
+        let (u, v) = SampleRegion::to_grid(heading, p.x, p.z);
+        let g = Point3::new(u, p.y, v);
+        min = min.inf(&g);
+        max = max.sup(&g);
     }
+    SampleRegion { min, max, heading, points, velocity }
+}
+
+/// The eight corners of a world box.
+fn box_corners<T: Real>(lo: Point3<T>, hi: Point3<T>) -> impl Iterator<Item = Point3<T>> {
+    (0..8).map(move |c| {
+        Point3::new(
+            if c & 1 == 0 { lo.x } else { hi.x },
+            if c & 2 == 0 { lo.y } else { hi.y },
+            if c & 4 == 0 { lo.z } else { hi.z },
+        )
+    })
+}
+
+/// The heading the step gives a body's grid: its x axis turned to the horizontal.
+fn body_heading<T: Real>(pose: &BodyPose<T>) -> [T; 2] {
+    let axis = pose.position.rotation * Vector3::x();
+    let n = (axis.x * axis.x + axis.z * axis.z).sqrt();
+    [axis.x / n, axis.z / n]
+}
+
+/// Whether the step samples `waves` on a grid for `hull` at `pose` (the region the step
+/// uses: the hull's box turned to the body's heading).
+fn samples<T: Real>(waves: &Waves<T>, hull: &OwnedHull<T>, pose: &BodyPose<T>, velocity: bool) -> bool {
+    let (lo, hi) = (hull.as_hull().properties().bounds_min, hull.as_hull().properties().bounds_max);
+    let corners = box_corners(lo, hi).map(|p| pose.position * p);
     let n = hull.as_hull().vertices().len();
-    let region = SampleRegion { min, max, points: n, velocity };
+    let region = region_around(corners, body_heading(pose), n, velocity);
     let mut data = vec![T::zero(); hull_core::step::wave_grid_len(n)];
     waves.sample_grid(&region, T::zero(), &mut data).unwrap().is_some()
 }
@@ -159,6 +183,32 @@ fn the_f32_wigley_in_the_benches_sea_holds_too() {
             10.0,
         );
         assert!(e < 0.01, "t = {time}: {e:.2e}");
+    }
+}
+
+/// A boat turned to any heading keeps its grid, and its forces within 1 % of the direct
+/// sums: the fleet's 8 m Wigley boat (1k triangles) in the benches' sea at 5° of heel, turned
+/// by up to 135°. A grid on the world's axes covers a box up to 4× the hull's at 45°, where
+/// the step fell back to the direct sums (2.5× the step's cost over a fleet's first 30 s).
+#[test]
+fn a_turned_boat_keeps_its_grid() {
+    let hull = hull_core::shapes::wigley(8.0f64, 1.3, 0.5, 0.5, 20, 8).unwrap();
+    let hull = OwnedHull::new(hull.vertices().to_vec(), hull.triangles().to_vec()).unwrap();
+    let waves = sea64();
+    let terms = Some(every_force::<f64>());
+    for yaw in [0.0f64, 10.0, 30.0, 45.0, 60.0, 90.0, 135.0, -45.0] {
+        let rotation = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), yaw.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 5f64.to_radians());
+        let pose = BodyPose::new(Isometry3::from_parts(Translation3::new(3.0, -0.3, -2.0), rotation), Point3::origin());
+        assert!(samples(&waves, &hull, &pose, true), "yaw {yaw}°: the grid pays");
+        for time in [0.0, 1.3, 2.7, 4.1] {
+            let (g, d) = (step(&hull, &waves, pose, time, terms), step(&hull, &direct(&waves), pose, time, terms));
+            // The direct sums' fallback gives their bits; the grid does not.
+            assert_ne!(g, d, "yaw {yaw}°, t = {time}: the step fell back to the direct sums");
+            let e = relative_error(&g, &d, 8.0);
+            println!("yaw {yaw}°, t = {time}: {e:.2e}");
+            assert!(e < 0.01, "yaw {yaw}°, t = {time}: the grid's forces are {e:.2e} off the direct sums");
+        }
     }
 }
 
@@ -247,22 +297,21 @@ fn currents_depth_and_both_pressures_hold_on_the_grid() {
 #[test]
 fn a_sampled_grid_answers_only_for_its_time_and_within_its_bounds() {
     let waves = sea64();
-    let region = SampleRegion {
-        min: Point3::new(-5.0, -1.0, -1.0),
-        max: Point3::new(5.0, 1.0, 1.0),
-        points: 5000,
-        velocity: true,
-    };
-    let mut data = vec![0.0; hull_core::step::wave_grid_len(5000)];
-    let grid = waves.sample_grid(&region, 2.0, &mut data).unwrap().expect("a grid");
-    assert!(grid.elevation(0.0, 0.0, 2.5).is_err());
-    assert!(grid.velocity(&Point3::new(0.0, -0.5, 0.0), 2.5).x.is_nan());
-    let (lo, hi) = grid.elevation_bounds().unwrap();
-    for k in 0..200 {
-        let (x, z) = (-5.0 + 0.05 * k as f64, (0.37 * k as f64).sin());
-        let e = grid.elevation(x, z, 2.0).unwrap();
-        assert!(lo <= e && e <= hi);
-        assert!((e - waves.elevation(x, z, 2.0).unwrap()).abs() < 0.01, "at ({x}, {z})");
+    for degrees in [0.0f64, 30.0, 135.0] {
+        let heading = [degrees.to_radians().cos(), degrees.to_radians().sin()];
+        let corners = box_corners(Point3::new(-5.0, -1.0, -1.0), Point3::new(5.0, 1.0, 1.0));
+        let region = region_around(corners, heading, 5000, true);
+        let mut data = vec![0.0; hull_core::step::wave_grid_len(5000)];
+        let grid = waves.sample_grid(&region, 2.0, &mut data).unwrap().expect("a grid");
+        assert!(grid.elevation(0.0, 0.0, 2.5).is_err());
+        assert!(grid.velocity(&Point3::new(0.0, -0.5, 0.0), 2.5).x.is_nan());
+        let (lo, hi) = grid.elevation_bounds().unwrap();
+        for k in 0..200 {
+            let (x, z) = (-5.0 + 0.05 * k as f64, (0.37 * k as f64).sin());
+            let e = grid.elevation(x, z, 2.0).unwrap();
+            assert!(lo <= e && e <= hi);
+            assert!((e - waves.elevation(x, z, 2.0).unwrap()).abs() < 0.01, "{heading:?} at ({x}, {z})");
+        }
     }
 }
 
@@ -278,6 +327,7 @@ fn one_read_matches_the_two<T: Real>() {
     let region = |velocity| SampleRegion {
         min: Point3::new(t(-5.0), t(-1.5), t(-1.0)),
         max: Point3::new(t(5.0), t(1.0), t(1.0)),
+        heading: [T::one(), T::zero()],
         points: 5000,
         velocity,
     };

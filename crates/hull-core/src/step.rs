@@ -797,16 +797,23 @@ impl<'a, T: Real> BodyFrame<'a, T> {
         Ok((HeightSource::PerVertex { heights, floor }, pending))
     }
 
-    /// The world box around the hull's (body-frame) bounding box in this pose, for a grid
-    /// of the waves: `G_ws + R (c − G) ± |R| e` for the box's centre `c` and half-extents `e`.
+    /// The box around the hull's (body-frame) bounding box in this pose, for a grid of the
+    /// waves turned to the body's heading `ψ`: `Qᵀ (G_ws + R (c − G)) ± |Qᵀ R| e` for the box's
+    /// centre `c` and half-extents `e`, `Q` the turn by `ψ` about the vertical.
     fn region(&self, hull: &Hull<'_, T>, points: usize, velocity: bool) -> SampleRegion<T> {
         let properties = hull.properties();
         let half = (properties.bounds_max - properties.bounds_min) * T::lit(0.5);
         let centre = nalgebra::center(&properties.bounds_min, &properties.bounds_max);
         let r = &self.pass.rotation;
         let mid = self.com_ws + r * (centre - (properties.centroid - self.pass.offset));
-        let reach = r.abs() * half;
-        SampleRegion { min: mid - reach, max: mid + reach, points, velocity }
+        let heading = heading(r);
+        let [c, s] = heading;
+        let (zero, one) = (T::zero(), T::one());
+        // `Qᵀ`: the grid frame's `(u, y, v)` of the world's `(x, y, z)`.
+        let turn = Matrix3::new(c, zero, s, zero, one, zero, -s, zero, c);
+        let mid = turn * mid.coords;
+        let reach = (turn * r).abs() * half;
+        SampleRegion { min: Point3::from(mid - reach), max: Point3::from(mid + reach), heading, points, velocity }
     }
 
     /// The heights' constant in still water at `level`, `h₀ = (G_y − level) + k · (O − G)`,
@@ -819,6 +826,20 @@ impl<'a, T: Real> BodyFrame<'a, T> {
     fn to_world(&self, w: Wrench<T>) -> Wrench<T> {
         let r = &self.pass.rotation;
         Wrench { force: r * w.force, torque: r * w.torque }
+    }
+}
+
+/// The body's heading for its wave grid: its x axis turned to the horizontal, `(cos ψ, sin ψ)`
+/// in the world's `(x, z)`; the world's x where the body's x axis stands nearly upright
+/// (its horizontal part under a third of its length), as it has no heading then.
+fn heading<T: Real>(r: &Matrix3<T>) -> [T; 2] {
+    let (x, z) = (r[(0, 0)], r[(2, 0)]);
+    let squared = x * x + z * z;
+    if squared.is_finite() && squared > T::lit(1.0 / 9.0) {
+        let n = squared.sqrt();
+        [x / n, z / n]
+    } else {
+        [T::one(), T::zero()]
     }
 }
 

@@ -4,14 +4,17 @@
 //! quantity when it is summed at every vertex ([`WaveSampling::Direct`]). The seed's
 //! WaterController samples the sea on a grid that follows the boat instead; here the step
 //! does the same in its scratch ([`WaveSampling::Grid`], the default): the components are
-//! summed on the nodes of a world-aligned grid over the body's bounding box, at a few
-//! depths, and each vertex interpolates.
+//! summed on the nodes of a grid over the body's bounding box, turned with the body's
+//! heading, at a few depths, and each vertex interpolates.
 //!
 //! - **Horizontally**, nodes `h = λ_min / c` apart (`λ_min` the shortest component's
-//!   wavelength, `c` = [`WaveSampling::Grid::cells_per_wavelength`]), on the world lattice
-//!   `(i h, j h)`: every body in the same sea reads the same function of `(x, z)`, and
-//!   bilinear interpolation between the four nodes of a vertex's cell. Its error on a
-//!   component of amplitude `a` is at most `a (k h)²/8`.
+//!   wavelength, `c` = [`WaveSampling::Grid::cells_per_wavelength`]), on the lattice
+//!   `(i h, j h)` of axes turned about the vertical to the body's heading
+//!   ([`SampleRegion::heading`]): a long hull's grid stays as narrow as the hull however the
+//!   boat is turned (a world-aligned box of a boat at 45° is up to 4× the area, and the step
+//!   would fall back to the direct sums). Bilinear interpolation between the four nodes of a
+//!   vertex's cell; its error on a component of amplitude `a` is at most `a (k h)²/8`, in any
+//!   direction of the grid.
 //! - **In depth**, levels `Δ = 4 h` apart in the Wheeler-stretched depth `ζ` from the surface
 //!   down to the lowest point of the box, each holding the sum *and its derivative in `ζ`*
 //!   (analytic), and cubic Hermite interpolation between two levels: error at most about
@@ -94,17 +97,43 @@ impl Default for WaveSampling {
     }
 }
 
-/// Where the step will query the water, for [`WaterSurface::sample_grid`].
+/// Where the step will query the water, for [`WaterSurface::sample_grid`]: a box in the
+/// grid's frame, whose horizontal axes are turned about the vertical to `heading`.
+///
+/// The step turns the grid with the body's heading, so that a long hull's box stays as
+/// narrow as the hull however the boat is turned: a boat at 45° to the world's axes would
+/// otherwise cover a world box up to 4× the area (and the step fall back to the direct sums).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SampleRegion<T: nalgebra::Scalar> {
-    /// The world box's lowest corner, m: every query point lies in the box (to rounding).
+    /// The box's lowest corner in the grid's frame, m (see [`SampleRegion::to_grid`]; `y` is
+    /// the world's): every query point lies in the box (to rounding).
     pub min: Point3<T>,
-    /// The world box's highest corner, m.
+    /// The box's highest corner in the grid's frame, m.
     pub max: Point3<T>,
+    /// The grid's first axis as the world's horizontal unit vector `(cos ψ, sin ψ)` in
+    /// `(x, z)`; the second is `(−sin ψ, cos ψ)`. `[1, 0]`: the world's own axes.
+    pub heading: [T; 2],
     /// How many points will be queried (the hull's vertices): the direct sums' cost.
     pub points: usize,
     /// Whether the water's velocity will be asked too.
     pub velocity: bool,
+}
+
+impl<T: Real> SampleRegion<T> {
+    /// A world point's horizontal coordinates `(u, v)` in the grid's frame:
+    /// `u = x cos ψ + z sin ψ`, `v = −x sin ψ + z cos ψ`.
+    #[inline(always)]
+    pub fn to_grid(heading: [T; 2], x: T, z: T) -> (T, T) {
+        let [c, s] = heading;
+        (x * c + z * s, z * c - x * s)
+    }
+
+    /// The world's `(x, z)` of the grid frame's `(u, v)` (the inverse of [`Self::to_grid`]).
+    #[inline(always)]
+    pub fn to_world(heading: [T; 2], u: T, v: T) -> (T, T) {
+        let [c, s] = heading;
+        (u * c - v * s, u * s + v * c)
+    }
 }
 
 /// Cost units, about eight floating-point operations each (estimates from the operation
@@ -136,8 +165,10 @@ const VELOCITY_PLANES: usize = 6;
 #[derive(Clone, Copy, Debug)]
 pub struct SampledWaves<'d, T: nalgebra::Scalar> {
     data: &'d [T],
-    /// World `(x, z)` of node `(0, 0)`, m.
+    /// `(u, v)` of node `(0, 0)` in the grid's frame, m.
     origin: [T; 2],
+    /// The grid's first axis in the world, `(cos ψ, sin ψ)` ([`SampleRegion::heading`]).
+    heading: [T; 2],
     spacing: T,
     inverse_spacing: T,
     /// Nodes along x and z (row-major in z), and the floats of a node's record.
@@ -162,14 +193,15 @@ pub struct SampledWaves<'d, T: nalgebra::Scalar> {
 /// The grid's shape, before it is filled.
 struct Layout<T> {
     origin: [T; 2],
+    heading: [T; 2],
     spacing: T,
     nx: usize,
     nz: usize,
 }
 
 impl<T: Real> Layout<T> {
-    /// Nodes on the world lattice `(i h, j h)` covering the region's `(x, z)`; `None` when
-    /// that is not a finite grid of at most `max_nodes`.
+    /// Nodes on the lattice `(i h, j h)` of the grid's frame covering the region's `(u, v)`;
+    /// `None` when that is not a finite grid of at most `max_nodes`.
     fn cover(region: &SampleRegion<T>, spacing: T, max_nodes: usize) -> Option<Self> {
         let h = spacing.to_f64();
         let first = |lo: T| floor(lo.to_f64() / h);
@@ -183,14 +215,18 @@ impl<T: Real> Layout<T> {
         }
         let (nx, nz) = (nx as usize, nz as usize);
         let origin = [T::lit(i0 * h), T::lit(j0 * h)];
-        if !(origin[0].is_finite() && origin[1].is_finite()) {
+        let heading = region.heading;
+        if !(origin[0].is_finite() && origin[1].is_finite() && heading.iter().all(|c| c.is_finite())) {
             return None;
         }
-        Some(Self { origin, spacing, nx, nz })
+        Some(Self { origin, heading, spacing, nx, nz })
     }
 
-    fn z(&self, row: usize) -> T {
-        self.origin[1] + T::of_i32(row as i32) * self.spacing
+    /// The world `(x, z)` of node `(column, row)`.
+    fn node(&self, column: usize, row: usize) -> (T, T) {
+        let u = self.origin[0] + T::of_i32(column as i32) * self.spacing;
+        let v = self.origin[1] + T::of_i32(row as i32) * self.spacing;
+        SampleRegion::to_world(self.heading, u, v)
     }
 }
 
@@ -336,6 +372,7 @@ pub(crate) fn sample_airy<'d, T: Real>(
     Ok(Some(SampledWaves {
         data,
         origin: layout.origin,
+        heading: layout.heading,
         spacing,
         inverse_spacing: T::one() / spacing,
         nx: layout.nx,
@@ -373,7 +410,9 @@ struct Phases<'p, T> {
 impl<'p, T: Real> Phases<'p, T> {
     fn new(components: &[WaveComponent<T>], layout: &Layout<T>, data: &'p mut [T]) -> Self {
         for (c, p) in components.iter().zip(data.chunks_exact_mut(PHASE_FLOATS)) {
-            let alpha = c.wavenumber * c.direction.x * layout.spacing;
+            // The phase step between nodes of a row: `k (d · û) h`, `û` the grid's first axis.
+            let along = c.direction.x * layout.heading[0] + c.direction.y * layout.heading[1];
+            let alpha = c.wavenumber * along * layout.spacing;
             for l in 0..QUERY_LANES {
                 (p[QUERY_LANES + l], p[l]) = trig::sin_cos(alpha * T::of_i32(l as i32));
             }
@@ -389,7 +428,7 @@ impl<'p, T: Real> Phases<'p, T> {
         if !first.is_multiple_of(PHASE_ANCHOR) {
             return;
         }
-        let (x, z) = (layout.origin[0] + T::of_i32(first as i32) * layout.spacing, layout.z(row));
+        let (x, z) = layout.node(first, row);
         for (c, p) in components.iter().zip(self.data.chunks_exact_mut(PHASE_FLOATS)) {
             let (sin, cos) = trig::sin_cos(c.phase_at(x, z, time));
             (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]) = (cos, sin);
@@ -577,8 +616,9 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     fn position(&self, x: T, z: T) -> (i32, i32, T, T) {
         let zero = T::zero();
         let last = |n: usize| T::of_i32(n as i32 - 1);
-        let u = ((x - self.origin[0]) * self.inverse_spacing).max(zero).min(last(self.nx));
-        let v = ((z - self.origin[1]) * self.inverse_spacing).max(zero).min(last(self.nz));
+        let (u, v) = SampleRegion::to_grid(self.heading, x, z);
+        let u = ((u - self.origin[0]) * self.inverse_spacing).max(zero).min(last(self.nx));
+        let v = ((v - self.origin[1]) * self.inverse_spacing).max(zero).min(last(self.nz));
         let i = u.floor_to_i32_in_range().min(self.nx as i32 - 2);
         let j = v.floor_to_i32_in_range().min(self.nz as i32 - 2);
         (i, j, u - T::of_i32(i), v - T::of_i32(j))
