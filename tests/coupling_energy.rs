@@ -66,7 +66,7 @@ fn amplitudes(x: &[f32]) -> (f32, f32, f32) {
     }
     // The first half-cycle starts at the release, not at a crossing: drop it.
     let extremes = &extremes[1..];
-    assert!(extremes.len() >= 40, "only {} half-cycles", extremes.len());
+    assert!(extremes.len() >= 20, "only {} half-cycles", extremes.len());
     let first = extremes[..5].iter().sum::<f32>() / 5.0;
     let last = extremes[extremes.len() - 5..].iter().sum::<f32>() / 5.0;
     (first, last, (extremes.len() - 5) as f32 / 2.0)
@@ -75,6 +75,13 @@ fn amplitudes(x: &[f32]) -> (f32, f32, f32) {
 /// Runs `case` for 50 periods at `hz` with `substeps` solver iterations; returns the damping
 /// ratio of its free motion, ζ = ln(a_first / a_last) / (2π n).
 fn damping_ratio(case: &Case, hz: f32, substeps: usize) -> f32 {
+    damping_ratio_held(case, hz, substeps, 1, true, 50.0)
+}
+
+/// [`damping_ratio`] over `periods` periods, with the forces of one update held through `held` rapier steps, as
+/// bevy_rapier's substeps hold them: through `update_steps` (`lead`), or by a plain `update`
+/// that knows of one step only; the forces are withdrawn after every step, as hull-bevy does.
+fn damping_ratio_held(case: &Case, hz: f32, substeps: usize, held: usize, lead: bool, periods: f32) -> f32 {
     let mut world = PhysicsWorld::default();
     world.integration_parameters.dt = 1.0 / hz;
     world.integration_parameters.num_solver_iterations = substeps;
@@ -88,11 +95,23 @@ fn damping_ratio(case: &Case, hz: f32, substeps: usize) -> f32 {
         None => HullSource::Colliders,
     };
     floating.insert(&world.bodies, &world.colliders, body, source).unwrap();
-    let steps = (50.0 * case.period * hz) as usize;
+    let steps = (periods * case.period * hz) as usize;
     let mut x = Vec::with_capacity(steps);
-    for _ in 0..steps {
-        floating.update_world(&mut world, &FlatWater::new(0.0));
+    for step in 0..steps {
+        if step % held == 0 {
+            let water = FlatWater::new(0.0);
+            let solver = world.integration_parameters;
+            match (held, lead) {
+                (1, _) => floating.update(&mut world.bodies, &water, &solver),
+                (_, true) => floating.update_steps(&mut world.bodies, &water, &solver, held),
+                (_, false) => floating.update(&mut world.bodies, &water, &solver),
+            }
+        }
         world.step();
+        if held > 1 && step % held == held - 1 {
+            floating.withdraw(&mut world.bodies);
+            assert_eq!(world.bodies[body].user_force(), Vector::ZERO, "withdrawn");
+        }
         x.push((case.coordinate)(&world.bodies[body]));
     }
     let (first, last, cycles) = amplitudes(&x);
@@ -178,6 +197,28 @@ fn free_heave_keeps_its_amplitude_at_every_substep_count_and_rate() {
         let zeta = damping_ratio(&cube(), hz, substeps);
         assert!(zeta.abs() <= 0.001, "cube: damping ratio {zeta} at {hz} Hz, {substeps} substeps");
     }
+}
+
+/// bevy_rapier runs `S` whole pipeline steps per frame under one update's forces;
+/// `update_steps` leads by `lead_time(S dt, S N)` and keeps the amplitude, where an update
+/// that knows of one step gains energy at about the rate of forces held from the start of an
+/// interval `T` of `M` substeps in all: ζ ≈ −(M − 1)/(4M) · ω T (the coupling's derivation in
+/// PHYSICS.md, with `T` the whole interval).
+#[test]
+fn forces_held_through_several_steps_keep_the_amplitude() {
+    for (held, substeps) in [(2, 1), (3, 4), (4, 2)] {
+        let zeta = damping_ratio_held(&cube(), 120.0, substeps, held, true, 50.0);
+        assert!(zeta.abs() <= 0.001, "cube: damping ratio {zeta} held through {held} steps of {substeps} substeps");
+    }
+    // Twelve periods: the growing motion would leave the water within fifty.
+    let (held, substeps, hz, case) = (4, 1, 120.0, cube());
+    let zeta = damping_ratio_held(&case, hz, substeps, held, false, 12.0);
+    let (m, omega_t) = ((held * substeps) as f32, std::f32::consts::TAU / case.period * held as f32 / hz);
+    let predicted = -(m - 1.0) / (4.0 * m) * omega_t;
+    assert!(
+        (1.5 * predicted..=0.5 * predicted).contains(&zeta),
+        "without the lead the motion grows as predicted ({predicted}): damping ratio {zeta}"
+    );
 }
 
 #[test]

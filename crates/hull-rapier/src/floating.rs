@@ -199,7 +199,7 @@ impl FloatingBody {
         rb: Option<&RigidBody>,
         water: &W,
         time: f32,
-        solver: &IntegrationParameters,
+        clock: Clock<'_>,
         fluid: &Fluid<f32>,
         set_params: &HydrodynamicParams<f32>,
     ) {
@@ -213,7 +213,7 @@ impl FloatingBody {
             self.status = Err(SkipReason::NotDynamic);
             return;
         }
-        match self.compute_dynamic(rb, water, time, solver, fluid, set_params) {
+        match self.compute_dynamic(rb, water, time, clock, fluid, set_params) {
             Ok(forces) => {
                 self.forces = forces;
                 self.status = Ok(());
@@ -227,15 +227,17 @@ impl FloatingBody {
         rb: &RigidBody,
         water: &W,
         time: f32,
-        solver: &IntegrationParameters,
+        clock: Clock<'_>,
         fluid: &Fluid<f32>,
         set_params: &HydrodynamicParams<f32>,
     ) -> Result<BodyForces, SkipReason> {
         let params = self.params.unwrap_or(*set_params);
-        let dt = solver.dt;
+        // The force is held through `steps` rapier steps of `N` substeps each: `steps · N`
+        // equal substeps of the whole interval.
+        let dt = clock.interval();
         let linear_velocity = convert::vector(rb.linvel());
         let angular_velocity = convert::vector(rb.angvel());
-        let substeps = solver.num_solver_iterations.max(1) + rb.additional_solver_iterations();
+        let substeps = clock.steps * (clock.solver.num_solver_iterations.max(1) + rb.additional_solver_iterations());
         let lead = lead_time(dt, substeps);
         let isometry = predicted(
             &convert::isometry(rb.position()),
@@ -319,23 +321,42 @@ impl FloatingBody {
 
     /// Replaces the controller's force on the rapier body (see the crate docs).
     fn apply(&mut self, bodies: &mut RigidBodySet) {
-        let Some(rb) = bodies.get_mut(self.body) else {
-            self.applied = Wrench::zero();
-            return;
-        };
         let new = if self.status.is_ok() {
             Wrench { force: self.forces.force, torque: self.forces.torque }
         } else {
             Wrench::zero()
         };
+        let wake = self.status.is_ok() && self.forces.wetted_area > 0.0;
+        self.replace(bodies, new, wake);
+    }
+
+    /// Replaces the controller's force on the rapier body by `new`, keeping the user's.
+    fn replace(&mut self, bodies: &mut RigidBodySet, new: Wrench<f32>, wake: bool) {
+        let Some(rb) = bodies.get_mut(self.body) else {
+            self.applied = Wrench::zero();
+            return;
+        };
         let user_force = without_ours(convert::vector(rb.user_force()), self.applied.force);
         let user_torque = without_ours(convert::vector(rb.user_torque()), self.applied.torque);
-        let wake = self.status.is_ok() && self.forces.wetted_area > 0.0;
         rb.reset_forces(false);
         rb.reset_torques(false);
         rb.add_force(convert::glam(user_force + new.force), wake);
         rb.add_torque(convert::glam(user_torque + new.torque), wake);
         self.applied = if rb.is_dynamic() { new } else { Wrench::zero() };
+    }
+}
+
+/// How long the forces of one update are held: `steps` rapier steps of `solver.dt` each.
+#[derive(Clone, Copy)]
+struct Clock<'a> {
+    solver: &'a IntegrationParameters,
+    steps: usize,
+}
+
+impl Clock<'_> {
+    /// The whole interval, s.
+    fn interval(&self) -> f32 {
+        self.solver.dt * self.steps as f32
     }
 }
 
@@ -617,27 +638,60 @@ impl FloatingBodySet {
         water: &W,
         solver: &IntegrationParameters,
     ) {
+        self.update_steps(bodies, water, solver, 1);
+    }
+
+    /// [`FloatingBodySet::update`] for forces held through `steps` rapier steps of
+    /// `solver.dt` each, as an engine that runs several `PhysicsPipeline::step`s between
+    /// two updates does (bevy_rapier's substeps): the forces are those of the pose
+    /// [`lead_time`]`(steps · dt, steps · N)` ahead, and the water time advances by
+    /// `steps · dt`. `steps = 0` does nothing (no step will run).
+    pub fn update_steps<W: WaterSurface<f32> + Sync + ?Sized>(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        water: &W,
+        solver: &IntegrationParameters,
+        steps: usize,
+    ) {
+        if steps == 0 {
+            return;
+        }
+        let clock = Clock { solver, steps };
         let (time, fluid, params) = (self.time, self.fluid, self.params);
         let read: &RigidBodySet = bodies;
         #[cfg(feature = "parallel")]
         if self.parallel {
             use rayon::prelude::*;
             self.bodies.par_iter_mut().flatten().for_each(|fb| {
-                fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
+                fb.compute(read.get(fb.body), water, time, clock, &fluid, &params);
             });
         } else {
             for fb in self.bodies.iter_mut().flatten() {
-                fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
+                fb.compute(read.get(fb.body), water, time, clock, &fluid, &params);
             }
         }
         #[cfg(not(feature = "parallel"))]
         for fb in self.bodies.iter_mut().flatten() {
-            fb.compute(read.get(fb.body), water, time, solver, &fluid, &params);
+            fb.compute(read.get(fb.body), water, time, clock, &fluid, &params);
         }
         for fb in self.bodies.iter_mut().flatten() {
             fb.apply(bodies);
         }
-        self.time += solver.dt;
+        self.time += clock.interval();
+    }
+
+    /// Takes the controller's forces off every body, leaving the user's (the forces the
+    /// bodies held before the last update, plus what was added since).
+    ///
+    /// For an engine that keeps rapier's forces between its own steps and rewrites them from
+    /// its components (bevy_rapier resets a body's forces to its `ExternalForce` when that
+    /// changes): call it after the step, and the rapier bodies hold only the user's forces
+    /// until the next [`FloatingBodySet::update`]. [`FloatingBody::forces`] keeps the last
+    /// update's forces.
+    pub fn withdraw(&mut self, bodies: &mut RigidBodySet) {
+        for fb in self.bodies.iter_mut().flatten() {
+            fb.replace(bodies, Wrench::zero(), false);
+        }
     }
 
     /// [`FloatingBodySet::update`] for a [`PhysicsWorld`], with its integration parameters.
