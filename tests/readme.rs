@@ -79,7 +79,9 @@ const LANGUAGE: &[&str] = &["std", "core", "alloc", "crate", "self", "super"];
 fn quick_starts_name_only_their_dependencies() {
     let root = env!("CARGO_MANIFEST_DIR");
     let mut checked = 0;
-    for path in ["README.md", "crates/hull-core/README.md", "crates/hull-rapier/README.md"] {
+    for path in
+        ["README.md", "crates/hull-core/README.md", "crates/hull-rapier/README.md", "crates/hull-bevy/README.md"]
+    {
         let readme = std::fs::read_to_string(format!("{root}/{path}")).unwrap();
         for (deps, snippets) in quick_starts(&readme) {
             for code in snippets {
