@@ -1,9 +1,6 @@
 //! The step allocates nothing: a counting global allocator sees zero allocations while
-//! the solver runs, for every water surface, with and without a sink for the pieces.
-#![allow(unsafe_code)] // the GlobalAlloc impl below; the solver itself forbids unsafe code
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! the solver runs, for every water surface, with and without a sink for the pieces
+//! (`tests/support/counting_allocator.rs`).
 
 use hull_core::hydrodynamics::Damping;
 use hull_core::nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
@@ -13,45 +10,9 @@ use hull_core::water::{
 use hull_core::{BodyMotion, HydrodynamicParams, PieceBuffers, StepInput, SubmergedTriangle, WaterlineSegment};
 use hull_core::{BodyPose, Displacement, Scratch, compute, shapes};
 
-struct Counting;
-
-// Counted per thread: libtest's main thread allocates (its table of running tests)
-// while the test thread starts, and a global counter would see those allocations
-// whenever the scheduler lets the two overlap. A const-initialised `Cell` without a
-// destructor needs no allocation and no registration to access.
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // `try_with` fails only while the thread is being torn down; nothing to count then.
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by this thread while `f` runs (the solver is single-threaded here).
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations_during;
 
 fn run_steps<W: WaterSurface<f64>>(name: &str, water: &W) {
     let hull = shapes::wigley(10.0, 1.2, 0.6, 0.5, 30, 8).unwrap();

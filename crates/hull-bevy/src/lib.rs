@@ -41,6 +41,8 @@
 #![warn(missing_docs)]
 
 mod components;
+#[cfg(feature = "debug-draw")]
+pub mod debug;
 #[cfg(feature = "mesh")]
 mod mesh;
 mod plugin;

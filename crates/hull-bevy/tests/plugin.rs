@@ -16,12 +16,18 @@ const DT: f32 = 1.0 / 60.0;
 
 /// Bevy with a manual clock of `frame` seconds per update, bevy_rapier in `mode`, hull-bevy.
 fn app(mode: TimestepMode, frame: f32, water: HullWater) -> App {
+    let mut app = unfinished_app(mode, frame, water);
+    app.finish();
+    app
+}
+
+/// [`app`] before `App::finish`, for more plugins.
+fn unfinished_app(mode: TimestepMode, frame: f32, water: HullWater) -> App {
     let mut app = App::new();
     app.add_plugins((TransformPlugin, TimePlugin, RapierPhysicsPlugin::<NoUserData>::default(), HullPlugin::default()))
         .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f32(frame)))
         .insert_resource(mode)
         .insert_resource(water);
-    app.finish();
     app
 }
 
@@ -375,4 +381,43 @@ fn many_boats_serial_and_parallel_give_the_same_bits() {
     // They float and move in the sea.
     assert!(serial.iter().all(|t| t.translation.y.abs() < 1.5 && t.translation.is_finite()));
     assert!(serial.iter().any(|t| t.rotation.to_axis_angle().1 > 0.01));
+}
+
+#[cfg(feature = "debug-draw")]
+#[test]
+fn the_debug_drawing_shows_the_wetted_triangles_the_waterline_and_the_forces() {
+    use hull_bevy::debug::{DebugShape, HullDebugDraw, HullDebugPlugin, debug_shapes};
+    let mut app = unfinished_app(fixed(1), DT, HullWater::fresh(FlatWater::new(0.0)));
+    // Bevy's gizmos, headless: the drawing system runs, with nothing to render to (Bevy's
+    // GizmoPlugin wants more of a renderer than this app has; the gizmo assets suffice).
+    app.add_plugins(bevy::asset::AssetPlugin::default());
+    bevy::asset::AssetApp::init_asset::<bevy::gizmos::GizmoAsset>(&mut app);
+    app.add_plugins(HullDebugPlugin);
+    app.finish();
+    let cube = app
+        .world_mut()
+        .spawn(seed_cube_at(800.0, Vec3::new(0.0, 0.5, 0.0), Floating::from_colliders().keep_pieces(true)))
+        .id();
+    run(&mut app, 60 * 10);
+    let s = state(&app, cube);
+    let registry = app.world().resource::<FloatingBodies>();
+    let body = registry.get(cube).unwrap();
+    let wetted = body.submerged_triangles_ws().count();
+    assert!(wetted >= 10, "{wetted} wetted triangles");
+    let mut shapes = Vec::new();
+    debug_shapes(Some(body), &s, &HullDebugDraw::default(), |shape| shapes.push(shape));
+    let lines: Vec<_> =
+        shapes.iter().filter_map(|s| if let DebugShape::Line(a, b, _) = s { Some((*a, *b)) } else { None }).collect();
+    assert_eq!(lines.len(), 3 * wetted + s.waterline.len());
+    // The wetted edges lie under the surface; the waterline is a square of 4 m around the cube.
+    assert!(lines[..3 * wetted].iter().all(|(a, b)| a.y <= 1e-4 && b.y <= 1e-4));
+    let length: f32 = s.waterline.iter().map(|[a, b]| a.distance(*b)).sum();
+    assert!((length - 4.0).abs() < 0.05, "waterline {length} m");
+    // One arrow, the water's force (no propulsion) at 10 kN a metre: about the weight's 7848 N
+    // up, as the cube settles.
+    let arrows: Vec<_> =
+        shapes.iter().filter_map(|s| if let DebugShape::Arrow(a, b, _) = s { Some(*b - *a) } else { None }).collect();
+    assert_eq!(arrows.len(), 1);
+    assert!((arrows[0] - s.force / 1e4).length() < 1e-6, "arrow {} for a force of {} N", arrows[0], s.force);
+    assert!((arrows[0] - Vec3::new(0.0, 0.7848, 0.0)).length() < 0.04, "arrow {}", arrows[0]);
 }
