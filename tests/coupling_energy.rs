@@ -12,6 +12,10 @@ use hull_core::{BodyPose, Displacement, Fluid, HydrodynamicParams, OwnedHull, Sc
 use hull_rapier::{FloatingBodySet, HullSource, lead_time};
 use rapier3d::prelude::*;
 
+#[path = "support/oscillation.rs"]
+mod oscillation;
+use oscillation::amplitudes;
+
 /// A body to release and the coordinate of its free motion.
 struct Case {
     name: &'static str,
@@ -45,31 +49,6 @@ fn hydrostatics_only() -> FloatingBodySet {
     floating.fluid = Fluid::fresh_water();
     floating.params = HydrodynamicParams::none();
     floating
-}
-
-/// The mean amplitude of the first and of the last five half-cycles of `x`, and the number
-/// of cycles between them.
-fn amplitudes(x: &[f32]) -> (f32, f32, f32) {
-    let mean = x.iter().sum::<f32>() / x.len() as f32;
-    // Extremes between zero crossings of x − mean.
-    let mut extremes = Vec::new();
-    let mut current = 0.0f32;
-    for w in x.windows(2) {
-        let (a, b) = (w[0] - mean, w[1] - mean);
-        if a.abs() > current.abs() {
-            current = a;
-        }
-        if a != 0.0 && (a > 0.0) != (b > 0.0) {
-            extremes.push(current.abs());
-            current = 0.0;
-        }
-    }
-    // The first half-cycle starts at the release, not at a crossing: drop it.
-    let extremes = &extremes[1..];
-    assert!(extremes.len() >= 20, "only {} half-cycles", extremes.len());
-    let first = extremes[..5].iter().sum::<f32>() / 5.0;
-    let last = extremes[extremes.len() - 5..].iter().sum::<f32>() / 5.0;
-    (first, last, (extremes.len() - 5) as f32 / 2.0)
 }
 
 /// Runs `case` for 50 periods at `hz` with `substeps` solver iterations; returns the damping

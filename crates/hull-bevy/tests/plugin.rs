@@ -12,6 +12,11 @@ use hull_bevy::hull_core::{Fluid, shapes};
 use hull_bevy::hull_rapier::{FloatingBodySet, HullRapierError, HullSource};
 use hull_bevy::prelude::*;
 
+// The root crate's amplitude measure, the one its coupling-energy tests use.
+#[path = "../../../tests/support/oscillation.rs"]
+mod oscillation;
+use oscillation::amplitudes;
+
 const DT: f32 = 1.0 / 60.0;
 
 /// Bevy with a manual clock of `frame` seconds per update, bevy_rapier in `mode`, hull-bevy.
@@ -188,24 +193,8 @@ fn heave_damping_ratio(mode: TimestepMode, frame: f32, periods: f32) -> f32 {
             "frame {frame}: the water advanced {advanced} s over {steps} steps of {substep} s"
         );
     }
-    let mean = x.iter().sum::<f32>() / x.len() as f32;
-    let mut extremes = Vec::new();
-    let mut current = 0.0f32;
-    for w in x.windows(2) {
-        let (a, b) = (w[0] - mean, w[1] - mean);
-        if a.abs() > current.abs() {
-            current = a;
-        }
-        if a != 0.0 && (a > 0.0) != (b > 0.0) {
-            extremes.push(current.abs());
-            current = 0.0;
-        }
-    }
-    let extremes = &extremes[1..];
-    assert!(extremes.len() >= 20, "only {} half-cycles", extremes.len());
-    let first = extremes[..5].iter().sum::<f32>() / 5.0;
-    let last = extremes[extremes.len() - 5..].iter().sum::<f32>() / 5.0;
-    (first / last).ln() / (std::f32::consts::PI * (extremes.len() - 5) as f32)
+    let (first, last, cycles) = amplitudes(&x);
+    (first / last).ln() / (2.0 * std::f32::consts::PI * cycles)
 }
 
 #[test]
