@@ -5,6 +5,7 @@
 #![allow(missing_docs)] // documented in python/hull/_hull.pyi, where Python users read it
 
 mod arrays;
+mod boats;
 mod errors;
 mod hull;
 mod solver;
@@ -56,5 +57,6 @@ fn _hull(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<world::World>()?;
     m.add_class::<world::Body>()?;
     m.add_class::<world::RunResult>()?;
+    m.add_class::<boats::BoatBatch>()?;
     Ok(())
 }

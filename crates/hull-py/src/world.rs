@@ -25,6 +25,133 @@ struct Entry {
     floating: FloatingBodyHandle,
 }
 
+/// A body's validated description (`World.add_body`'s and `BoatBatch`'s arguments), from
+/// which bodies are inserted into a world: in `World` once, in `BoatBatch` at every reset.
+pub(crate) struct BodySpec {
+    mass: f64,
+    com: Point3<f64>,
+    /// About the centre of mass, body axes, kg·m².
+    inertia: Matrix3<f64>,
+    linear_damping: f64,
+    angular_damping: f64,
+    params: Option<HydrodynamicParams<f64>>,
+    /// The given radiation coefficients, if any.
+    given: Option<RadiationCoefficients<f32>>,
+    /// Whether hull's own coefficients are solved for when none are given.
+    radiation: bool,
+    mesh32: std::sync::Arc<hull_core::OwnedHull<f32>>,
+    /// The hull's vertices in f32, for the convex-hull collider.
+    points: Vec<Vector>,
+}
+
+impl BodySpec {
+    /// Checks `add_body`'s arguments: every error is an `ArgumentError` naming the argument.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        hull: &PyHull,
+        mass: f64,
+        center_of_mass: Option<&Bound<'_, PyAny>>,
+        inertia: Option<&Bound<'_, PyAny>>,
+        params: Option<&Bound<'_, PyAny>>,
+        (linear_damping, angular_damping): (f64, f64),
+        (added_mass, radiation_damping): (Option<&Bound<'_, PyAny>>, Option<&Bound<'_, PyAny>>),
+        radiation: bool,
+    ) -> PyResult<Self> {
+        let mass = scalar(mass, "mass")?;
+        if mass <= 0.0 {
+            return Err(argument(format!("mass: expected a positive mass, got {mass}")));
+        }
+        let centroid = hull.inner.properties().centroid;
+        let com = match center_of_mass {
+            Some(c) if !c.is_none() => Point3::from(vec3(c, "center_of_mass")?),
+            _ => centroid,
+        };
+        let inertia = match inertia {
+            Some(i) if !i.is_none() => {
+                let (data, shape) = floats(i, "inertia")?;
+                match shape.as_slice() {
+                    [3] => Matrix3::from_diagonal(&Vector3::new(data[0], data[1], data[2])),
+                    [3, 3] => Matrix3::from_row_slice(&data),
+                    _ => return Err(argument(format!("inertia: expected shape (3,) or (3, 3), got {shape:?}"))),
+                }
+            }
+            _ => {
+                let about_centroid =
+                    hull.inner.as_hull().inertia(mass).ok_or_else(|| {
+                        argument("inertia: the hull has no positive volume; give the inertia explicitly")
+                    })?;
+                // Parallel axes to the given centre of mass.
+                let d = com - centroid;
+                about_centroid + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
+            }
+        };
+        if (inertia - inertia.transpose()).abs().max() > 1e-9 * inertia.abs().max()
+            || inertia.symmetric_eigenvalues().min() <= 0.0
+        {
+            return Err(argument("inertia: expected a symmetric positive-definite matrix"));
+        }
+        let params = match params {
+            Some(p) if !p.is_none() => {
+                Some(p.cast::<Params>().map_err(|_| argument("params: expected hull.Params or None"))?.get().0)
+            }
+            _ => None,
+        };
+        let (linear_damping, angular_damping) =
+            (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
+        let given = radiation_coefficients(added_mass, radiation_damping)?;
+        // Before anything is inserted: a mesh that is invalid in f32 then leaves no body behind.
+        let mesh32 = hull.single_precision()?;
+        let points = hull.inner.vertices().iter().map(|p| glam(&p.coords)).collect();
+        Ok(Self { mass, com, inertia, linear_damping, angular_damping, params, given, radiation, mesh32, points })
+    }
+
+    /// Inserts the body at `position`, `rotation` (at rest) into `world` and `floating`;
+    /// with `collider`, a convex-hull collider of the mesh makes it collide.
+    pub(crate) fn insert(
+        &self,
+        world: &mut PhysicsWorld,
+        floating: &mut FloatingBodySet,
+        position: &Vector3<f64>,
+        rotation: &UnitQuaternion<f64>,
+        collider: bool,
+    ) -> PyResult<(RigidBodyHandle, FloatingBodyHandle)> {
+        let q = rotation.quaternion();
+        let pose = Pose::from_parts(
+            glam(position),
+            rapier3d::math::Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
+        );
+        let inertia32: Matrix3<f32> = self.inertia.cast();
+        let props = MassProperties::with_inertia_matrix(glam(&self.com.coords), self.mass as f32, inertia32.into());
+        let body = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .linear_damping(self.linear_damping as f32)
+                .angular_damping(self.angular_damping as f32)
+                .additional_mass_properties(props),
+        );
+        if collider && let Some(c) = ColliderBuilder::convex_hull(&self.points) {
+            world.colliders.insert_with_parent(c.density(0.0), body, &mut world.bodies);
+        }
+        // Rapier folds the additional mass properties in at the next step; the radiation solve
+        // below needs them now.
+        world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
+        // hull's own coefficients only when none are given and they are wanted (a solve
+        // shared, through hull-rapier's cache, by the bodies of one hull and loading).
+        floating.auto_radiation = self.radiation && self.given.is_none();
+        let inserted = floating.insert(&world.bodies, &world.colliders, body, HullSource::Shared(self.mesh32.clone()));
+        floating.auto_radiation = true;
+        let handle = inserted.map_err(|e| argument(e.to_string()))?;
+        let fb = floating.get_mut(handle).expect("just inserted");
+        fb.params = self.params.as_ref().map(params32);
+        if self.given.is_some() {
+            fb.radiation = self.given;
+        }
+        // Python reads the pieces (`Body.forces`, the recordings): kept unless switched off.
+        fb.keep_pieces = true;
+        Ok((body, handle))
+    }
+}
+
 fn glam(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x as f32, v.y as f32, v.z as f32)
 }
@@ -366,89 +493,21 @@ impl World {
         radiation_damping: Option<&Bound<'_, PyAny>>,
         radiation: bool,
     ) -> PyResult<Body> {
-        let mass = scalar(mass, "mass")?;
-        if mass <= 0.0 {
-            return Err(argument(format!("mass: expected a positive mass, got {mass}")));
-        }
-        let centroid = hull.inner.properties().centroid;
-        let com = match center_of_mass {
-            Some(c) if !c.is_none() => Point3::from(vec3(c, "center_of_mass")?),
-            _ => centroid,
-        };
-        let inertia = match inertia {
-            Some(i) if !i.is_none() => {
-                let (data, shape) = floats(i, "inertia")?;
-                match shape.as_slice() {
-                    [3] => Matrix3::from_diagonal(&Vector3::new(data[0], data[1], data[2])),
-                    [3, 3] => Matrix3::from_row_slice(&data),
-                    _ => return Err(argument(format!("inertia: expected shape (3,) or (3, 3), got {shape:?}"))),
-                }
-            }
-            _ => {
-                let about_centroid =
-                    hull.inner.as_hull().inertia(mass).ok_or_else(|| {
-                        argument("inertia: the hull has no positive volume; give the inertia explicitly")
-                    })?;
-                // Parallel axes to the given centre of mass.
-                let d = com - centroid;
-                about_centroid + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
-            }
-        };
-        if (inertia - inertia.transpose()).abs().max() > 1e-9 * inertia.abs().max()
-            || inertia.symmetric_eigenvalues().min() <= 0.0
-        {
-            return Err(argument("inertia: expected a symmetric positive-definite matrix"));
-        }
+        let spec = BodySpec::new(
+            &hull,
+            mass,
+            center_of_mass,
+            inertia,
+            params,
+            (linear_damping, angular_damping),
+            (added_mass, radiation_damping),
+            radiation,
+        )?;
         let position = position.map_or(Ok(Vector3::zeros()), |p| vec3(p, "position"))?;
         let rotation = rotation.map_or(Ok(UnitQuaternion::identity()), |r| crate::arrays::rotation(r, "rotation"))?;
-        let params = match params {
-            Some(p) if !p.is_none() => {
-                Some(p.cast::<Params>().map_err(|_| argument("params: expected hull.Params or None"))?.get().0)
-            }
-            _ => None,
-        };
-        let (linear_damping, angular_damping) =
-            (scalar(linear_damping, "linear_damping")?, scalar(angular_damping, "angular_damping")?);
-        let given = radiation_coefficients(added_mass, radiation_damping)?;
-
-        // Before anything is inserted: a mesh that is invalid in f32 then leaves no body behind.
-        let mesh32 = hull.single_precision()?;
         let mut this = slf.borrow_mut();
-        let q = rotation.quaternion();
-        let pose = Pose::from_parts(
-            glam(&position),
-            rapier3d::math::Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
-        );
-        let inertia32: Matrix3<f32> = inertia.cast();
-        let props = MassProperties::with_inertia_matrix(glam(&com.coords), mass as f32, inertia32.into());
-        let body = this.world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(pose)
-                .linear_damping(linear_damping as f32)
-                .angular_damping(angular_damping as f32)
-                .additional_mass_properties(props),
-        );
-        let points: Vec<Vector> = hull.inner.vertices().iter().map(|p| glam(&p.coords)).collect();
-        if let Some(collider) = ColliderBuilder::convex_hull(&points) {
-            let World { world, .. } = &mut *this;
-            world.colliders.insert_with_parent(collider.density(0.0), body, &mut world.bodies);
-        }
         let World { world, floating, .. } = &mut *this;
-        // Rapier folds the additional mass properties in at the next step; the radiation solve
-        // below needs them now.
-        world.bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
-        // hull's own coefficients only when none are given and they are wanted.
-        floating.auto_radiation = radiation && given.is_none();
-        let inserted = floating.insert(&world.bodies, &world.colliders, body, HullSource::Shared(mesh32));
-        floating.auto_radiation = true;
-        let handle = inserted.map_err(|e| argument(e.to_string()))?;
-        let fb = floating.get_mut(handle).expect("just inserted");
-        fb.params = params.as_ref().map(params32);
-        if given.is_some() {
-            fb.radiation = given;
-        }
-        // Python reads the pieces (`Body.forces`, the recordings): kept unless switched off.
-        fb.keep_pieces = true;
+        let (body, handle) = spec.insert(world, floating, &position, &rotation, true)?;
         this.entries.push(Entry { body, floating: handle });
         Ok(Body { world: slf.clone().unbind(), index: this.entries.len() - 1 })
     }
@@ -861,11 +920,7 @@ impl Body {
     #[getter]
     fn radiation<'py>(&self, py: Python<'py>) -> PyResult<Option<MatrixPair<'py>>> {
         let coefficients = self.with(py, |w, e| Ok(w.floating.get(e.floating).and_then(|b| b.radiation)))?;
-        let Some(c) = coefficients else { return Ok(None) };
-        let matrix = |m: &Matrix6<f32>| -> Vec<f64> { (0..36).map(|k| m[(k / 6, k % 6)] as f64).collect() };
-        let a = to_numpy(py, &matrix(c.added_mass())).reshape(&[6usize, 6][..])?;
-        let b = to_numpy(py, &matrix(c.damping())).reshape(&[6usize, 6][..])?;
-        Ok(Some((a, b)))
+        coefficients.map(|c| radiation_arrays(py, &c)).transpose()
     }
 
     /// Why the body got no radiation coefficients of hull's own (it does not float upright,
@@ -921,21 +976,10 @@ impl Body {
         direction: &Bound<'_, PyAny>,
         max_force: f64,
     ) -> PyResult<usize> {
-        let (p, d, f) = (vec3(position, "position")?, vec3(direction, "direction")?, scalar(max_force, "max_force")?);
-        // The rapier adapter would push nothing along a zero direction (or one that is zero,
-        // subnormal or infinite in its f32): say so instead.
-        if !d.cast::<f32>().norm().is_normal() {
-            return Err(argument(format!(
-                "direction: expected a non-zero vector (body frame), got {:?}",
-                [d.x, d.y, d.z]
-            )));
-        }
-        if f < 0.0 {
-            return Err(argument(format!("max_force: expected the thrust at full throttle, N ≥ 0, got {f}")));
-        }
+        let thruster = thruster(position, direction, max_force)?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
-            fb.thrusters.push(Thruster::new(Point3::from(p.cast()), d.cast(), f as f32));
+            fb.thrusters.push(thruster);
             Ok(fb.thrusters.len() - 1)
         })
     }
@@ -944,10 +988,7 @@ impl Body {
     /// is an error, not a clamp.
     fn set_throttle(&self, py: Python<'_>, index: &Bound<'_, PyAny>, throttle: f64) -> PyResult<()> {
         let index = non_negative(index, "index")?;
-        let t = scalar(throttle, "throttle")?;
-        if !(-1.0..=1.0).contains(&t) {
-            return Err(argument(format!("throttle: expected -1 (full astern) to 1 (full ahead), got {t}")));
-        }
+        let t = throttle_value(throttle, "throttle")?;
         let index = index.to_usize("index")?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
@@ -967,14 +1008,9 @@ impl Body {
         aspect_ratio: f64,
         stall_angle: f64,
     ) -> PyResult<usize> {
-        let p = vec3(position, "position")?;
-        let (area, ar, stall) =
-            (scalar(area, "area")?, scalar(aspect_ratio, "aspect_ratio")?, scalar(stall_angle, "stall_angle")?);
+        let r = rudder(position, area, aspect_ratio, stall_angle)?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
-            let mut r = Rudder::new(Point3::from(p.cast()), area as f32);
-            r.aspect_ratio = ar as f32;
-            r.stall_angle = stall as f32;
             fb.rudders.push(r);
             Ok(fb.rudders.len() - 1)
         })
@@ -984,12 +1020,7 @@ impl Body {
     /// rudder would face backwards: an error, and most often an angle given in degrees).
     fn set_rudder_angle(&self, py: Python<'_>, index: &Bound<'_, PyAny>, angle: f64) -> PyResult<()> {
         let index = non_negative(index, "index")?;
-        let a = scalar(angle, "angle")?;
-        if a.abs() > std::f64::consts::FRAC_PI_2 {
-            return Err(argument(format!(
-                "angle: expected a rudder angle in radians within ±π/2, got {a} (degrees? use math.radians)"
-            )));
-        }
+        let a = rudder_angle_value(angle, "angle")?;
         let index = index.to_usize("index")?;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
@@ -1001,7 +1032,15 @@ impl Body {
 }
 
 /// An added-mass and a damping array.
-type MatrixPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+pub(crate) type MatrixPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
+/// Radiation coefficients as `(added_mass, damping)` `(6, 6)` arrays.
+pub(crate) fn radiation_arrays<'py>(py: Python<'py>, c: &RadiationCoefficients<f32>) -> PyResult<MatrixPair<'py>> {
+    let matrix = |m: &Matrix6<f32>| -> Vec<f64> { (0..36).map(|k| m[(k / 6, k % 6)] as f64).collect() };
+    let a = to_numpy(py, &matrix(c.added_mass())).reshape(&[6usize, 6][..])?;
+    let b = to_numpy(py, &matrix(c.damping())).reshape(&[6usize, 6][..])?;
+    Ok((a, b))
+}
 
 /// A `(6, 6)` array argument, or zeros when absent.
 fn matrix6(value: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Matrix6<f32>>> {
@@ -1034,4 +1073,55 @@ fn radiation_coefficients(
             )),
             other => argument(other.to_string()),
         })
+}
+
+/// A thruster from `add_thruster`'s arguments: `position` (body frame, m), `direction`,
+/// `max_force` (N).
+pub(crate) fn thruster(
+    position: &Bound<'_, PyAny>,
+    direction: &Bound<'_, PyAny>,
+    max_force: f64,
+) -> PyResult<Thruster> {
+    let (p, d, f) = (vec3(position, "position")?, vec3(direction, "direction")?, scalar(max_force, "max_force")?);
+    // The rapier adapter would push nothing along a zero direction (or one that is zero,
+    // subnormal or infinite in its f32): say so instead.
+    if !d.cast::<f32>().norm().is_normal() {
+        return Err(argument(format!("direction: expected a non-zero vector (body frame), got {:?}", [d.x, d.y, d.z])));
+    }
+    if f < 0.0 {
+        return Err(argument(format!("max_force: expected the thrust at full throttle, N ≥ 0, got {f}")));
+    }
+    Ok(Thruster::new(Point3::from(p.cast()), d.cast(), f as f32))
+}
+
+/// A rudder from `add_rudder`'s arguments: `area` m² at `position` (body frame, m).
+pub(crate) fn rudder(position: &Bound<'_, PyAny>, area: f64, aspect_ratio: f64, stall_angle: f64) -> PyResult<Rudder> {
+    let p = vec3(position, "position")?;
+    let (area, ar, stall) =
+        (scalar(area, "area")?, scalar(aspect_ratio, "aspect_ratio")?, scalar(stall_angle, "stall_angle")?);
+    let mut r = Rudder::new(Point3::from(p.cast()), area as f32);
+    r.aspect_ratio = ar as f32;
+    r.stall_angle = stall as f32;
+    Ok(r)
+}
+
+/// A throttle in `[−1, 1]` (full astern to full ahead); outside it is an error, not a clamp.
+pub(crate) fn throttle_value(throttle: f64, name: &str) -> PyResult<f64> {
+    let t = scalar(throttle, name)?;
+    if !(-1.0..=1.0).contains(&t) {
+        return Err(argument(format!("{name}: expected -1 (full astern) to 1 (full ahead), got {t}")));
+    }
+    Ok(t)
+}
+
+/// A rudder angle, rad, within ±π/2 (beyond, the rudder would face backwards: most often an
+/// angle given in degrees).
+pub(crate) fn rudder_angle_value(angle: f64, name: &str) -> PyResult<f64> {
+    let a = scalar(angle, name)?;
+    if a.abs() > std::f64::consts::FRAC_PI_2 {
+        return Err(argument(format!(
+            "{name}: expected a rudder angle in radians within ±π/2, got {a} (degrees? use math.radians)"
+        )));
+    }
+    Ok(a)
 }

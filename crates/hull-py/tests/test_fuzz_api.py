@@ -67,6 +67,11 @@ def waves() -> hull.AiryWaves:
     return hull.AiryWaves([0.3], [12.0])
 
 
+def boat_batch() -> hull.BoatBatch:
+    thruster = ((-1.0, -0.2, 0.0), (1.0, 0.0, 0.0), 500.0)
+    return hull.BoatBatch(box(), 900.0, 2, thrusters=[thruster], rudders=[((-1.0, -0.2, 0.0), 0.1)], radiation=False)
+
+
 def world_body() -> tuple[hull.World, hull.Body]:
     world = hull.World(water=waves())
     return world, world.add_body(box(), 800.0)
@@ -102,6 +107,12 @@ CALLS: dict[str, tuple[Callable[..., Any], list[str]]] = {
     "Body.set_throttle": (lambda i, t: world_body()[1].set_throttle(i, t), ["int", "float"]),
     "Body.add_rudder": (lambda p, a, ar, s: world_body()[1].add_rudder(p, a, aspect_ratio=ar, stall_angle=s), ["array", "float", "float", "float"]),
     "Body.set_rudder_angle": (lambda i, a: world_body()[1].set_rudder_angle(i, a), ["int", "float"]),
+    "BoatBatch": (lambda m, n, dt: hull.BoatBatch(box(), m, n if abs(n) > 8 else abs(n), dt=dt, radiation=False), ["float", "int", "float"]),
+    "BoatBatch.step": (lambda a, s: boat_batch().step(a, s if s < 100 else -s), ["array", "int"]),
+    "BoatBatch.reset": (
+        lambda p, r, v, w: boat_batch().reset(0, position=p, rotation=r, linear_velocity=v, angular_velocity=w),
+        ["array"] * 4,
+    ),
     "equilibrium": (lambda m, c: hull.equilibrium(box(), m, c), ["float", "array"]),
     "hydrostatics": (lambda d: hull.hydrostatics(box(), d), ["float"]),
     "gz_curve": (lambda m, c, a, x: hull.gz_curve(box(), m, c, a, axis=x), ["float", "array", "array", "array"]),

@@ -16,6 +16,7 @@ __all__ = [
     "AiryWaves",
     "ArgumentError",
     "Batch",
+    "BoatBatch",
     "Body",
     "FlatWater",
     "Forces",
@@ -661,6 +662,84 @@ class World:
         """Refills (and moves, with ``origin``) the world's HeightField in place between steps."""
     @property
     def bodies(self) -> list[Body]: ...
+
+@final
+class BoatBatch:
+    """``n`` independent boats of one design, each alone in a world of its own (its own water
+    and clock, no collisions), stepped together in one call on a thread pool with the GIL
+    released: the engine of ``hull.envs.BoatVectorEnv``. Each boat is built and stepped as
+    ``World.add_body`` and ``World.step`` do, so it follows the same trajectory; the threads
+    change no bit.
+
+    The body arguments are ``World.add_body``'s. ``thrusters``: ``(position, direction,
+    max_force)`` each (body frame, m; N); ``rudders``: ``(position, area)`` each (m, m²;
+    aspect ratio 1.5, stall at 0.35 rad). ``gravity`` (m/s², along -Y) and ``water`` (every
+    boat's, until ``reset`` gives another) as for ``World``; ``threads`` defaults to the
+    cores. Boats start at rest at the origin, upright."""
+
+    def __new__(
+        cls,
+        hull: Hull,
+        mass: float,
+        n: int,
+        *,
+        dt: float = 1.0 / 60.0,
+        water: Optional[_Water] = None,
+        gravity: float = 9.81,
+        center_of_mass: Optional[_ArrayLike] = None,
+        inertia: Optional[_ArrayLike] = None,
+        linear_damping: float = 0.0,
+        angular_damping: float = 0.0,
+        params: Optional[Params] = None,
+        added_mass: Optional[_ArrayLike] = None,
+        radiation_damping: Optional[_ArrayLike] = None,
+        radiation: bool = True,
+        thrusters: Optional[Sequence[tuple[_ArrayLike, _ArrayLike, float]]] = None,
+        rudders: Optional[Sequence[tuple[_ArrayLike, float]]] = None,
+        threads: Optional[int] = None,
+    ) -> "BoatBatch": ...
+    def reset(
+        self,
+        index: int,
+        *,
+        water: Optional[_Water] = None,
+        position: Optional[_ArrayLike] = None,
+        rotation: Optional[_ArrayLike] = None,
+        linear_velocity: Optional[_ArrayLike] = None,
+        angular_velocity: Optional[_ArrayLike] = None,
+    ) -> None:
+        """Boat ``index`` anew at ``position`` and ``rotation`` (with the velocities given, else at
+        rest), in ``water`` (its own kept if None), its clock at 0 and no history."""
+    def step(
+        self,
+        actions: _ArrayLike,
+        steps: int = 1,
+        *,
+        out: Optional[_Array] = None,
+        active: Optional[npt.NDArray[np.bool_]] = None,
+    ) -> _Array:
+        """Sets the controls from ``actions`` ``(n, controls)`` (a row per boat: throttles in
+        [-1, 1], then rudder angles in rad within ±pi/2; out of range is an ``ArgumentError``
+        naming the entry), takes ``steps`` steps of ``dt`` and returns ``state``. ``out``: a
+        C-contiguous float64 ``(n, 13)`` array to write into; ``active``: a bool ``(n,)`` mask
+        of the boats to step (the others keep their state and clock)."""
+    def state(self, *, out: Optional[_Array] = None) -> _Array:
+        """``(n, 13)``: position (m), rotation ``(x, y, z, w)``, linear velocity (m/s) and
+        angular velocity (rad/s) of each boat, world frame."""
+    @property
+    def time(self) -> _Array:
+        """Each boat's simulated time since its last reset, s, ``(n,)``."""
+    def water(self, index: int) -> _Water: ...
+    def radiation(self, index: int) -> Optional[tuple[_Array, _Array]]:
+        """Boat ``index``'s ``(added_mass, damping)`` ``(6, 6)``, or None."""
+    @property
+    def controls(self) -> int:
+        """Controls per boat: throttles, then rudder angles."""
+    @property
+    def dt(self) -> float: ...
+    @property
+    def threads(self) -> int: ...
+    def __len__(self) -> int: ...
 
 # What pickles rebuild objects with (``__reduce__``); not for calling.
 def _rebuild_water(state: Any) -> Any: ...
