@@ -77,8 +77,6 @@ pub struct BoatBatch {
     waters: Vec<Py<PyAny>>,
     /// `None`: every boat on the caller's thread.
     pool: Option<rayon::ThreadPool>,
-    /// The controls of the last `step`, row by row (throttles, then rudder angles).
-    controls: Vec<f64>,
 }
 
 impl BoatBatch {
@@ -117,29 +115,26 @@ impl BoatBatch {
         self.thrusters.len() + self.rudders.len()
     }
 
-    /// Reads `actions` `(n, controls)` into `self.controls`, checking every value.
-    fn read_controls(&mut self, actions: &Bound<'_, PyAny>) -> PyResult<()> {
-        let (n, k) = (self.boats.len(), self.controls_per_boat());
+    /// Reads `actions` `(n, controls)`, checking every value; row by row, throttles then
+    /// rudder angles.
+    fn read_controls(&self, actions: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let (n, k, nt) = (self.boats.len(), self.controls_per_boat(), self.thrusters.len());
         let (data, shape) = floats(actions, "actions")?;
         if shape != [n, k] {
             return Err(argument(format!(
-                "actions: expected shape ({n}, {k}): a row per boat of {} throttle(s), then {} rudder angle(s); got {shape:?}",
-                self.thrusters.len(),
+                "actions: expected shape ({n}, {k}): a row per boat of {nt} throttle(s), then {} rudder angle(s); got {shape:?}",
                 self.rudders.len()
             )));
         }
-        for (j, row) in data.chunks_exact(k.max(1)).enumerate() {
-            for (c, &x) in row.iter().enumerate() {
-                let name = format!("actions[{j}, {c}]");
-                if c < self.thrusters.len() {
-                    throttle_value(x, &name)?;
-                } else {
-                    rudder_angle_value(x, &name)?;
-                }
-            }
+        let check = |c: usize, x: f64, name: &str| {
+            if c < nt { throttle_value(x, name) } else { rudder_angle_value(x, name) }
+        };
+        // The entry's name is written only for the error: the check runs every step.
+        if let Some(i) = data.iter().enumerate().position(|(i, &x)| check(i % k, x, "").is_err()) {
+            let (j, c) = (i / k, i % k);
+            check(c, data[i], &format!("actions[{j}, {c}]"))?;
         }
-        self.controls = data;
-        Ok(())
+        Ok(data)
     }
 
     fn output<'py>(&self, py: Python<'py>, out: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -224,7 +219,7 @@ impl BoatBatch {
             .map(|(i, r)| {
                 let described: Result<(Bound<'_, PyAny>, f64), _> = r.extract();
                 let (p, area) = described.map_err(|_| argument(format!("rudders[{i}]: expected (position, area)")))?;
-                rudder(&p, area, 1.5, 0.35).map_err(|e| argument(format!("rudders[{i}]: {}", e.value(r.py()))))
+                rudder(&p, area).map_err(|e| argument(format!("rudders[{i}]: {}", e.value(r.py()))))
             })
             .collect::<PyResult<Vec<_>>>()?;
         let threads = non_negative_or(threads, "threads", cores() as u64)?.to_usize("threads")?.clamp(1, n);
@@ -252,7 +247,6 @@ impl BoatBatch {
             boats: Vec::with_capacity(n),
             waters: Vec::with_capacity(n),
             pool,
-            controls: Vec::new(),
         };
         let (origin, upright) = (Vector3::zeros(), UnitQuaternion::identity());
         for _ in 0..n {
@@ -260,7 +254,6 @@ impl BoatBatch {
             batch.boats.push(boat);
             batch.waters.push(water.clone_ref(py));
         }
-        batch.controls = vec![0.0; n * batch.controls_per_boat()];
         Ok(batch)
     }
 
@@ -329,7 +322,7 @@ impl BoatBatch {
         active: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let steps = non_negative_or(steps, "steps", 1)?.to_usize("steps")?;
-        self.read_controls(actions)?;
+        let controls = self.read_controls(actions)?;
         let n = self.boats.len();
         let active: Vec<bool> = match active.filter(|a| !a.is_none()) {
             None => vec![true; n],
@@ -348,7 +341,7 @@ impl BoatBatch {
         let array = self.output(py, out)?;
         let mut state = vec![0.0; self.boats.len() * STATE];
         let k = self.controls_per_boat();
-        let (boats, controls, pool, active) = (&mut self.boats, &self.controls, &self.pool, &active);
+        let (boats, controls, pool, active) = (&mut self.boats, &controls, &self.pool, &active);
         py.detach(|| {
             let one = |(j, (boat, out)): (usize, (&mut Lone, &mut [f64]))| {
                 if active[j] {

@@ -1008,7 +1008,9 @@ impl Body {
         aspect_ratio: f64,
         stall_angle: f64,
     ) -> PyResult<usize> {
-        let r = rudder(position, area, aspect_ratio, stall_angle)?;
+        let mut r = rudder(position, area)?;
+        r.aspect_ratio = scalar(aspect_ratio, "aspect_ratio")? as f32;
+        r.stall_angle = scalar(stall_angle, "stall_angle")? as f32;
         self.with_mut(py, |w, _, floating| {
             let fb = w.floating.get_mut(floating).expect("registered");
             fb.rudders.push(r);
@@ -1095,14 +1097,10 @@ pub(crate) fn thruster(
 }
 
 /// A rudder from `add_rudder`'s arguments: `area` m² at `position` (body frame, m).
-pub(crate) fn rudder(position: &Bound<'_, PyAny>, area: f64, aspect_ratio: f64, stall_angle: f64) -> PyResult<Rudder> {
+/// hull-rapier's defaults for the rest (`Rudder::new`).
+pub(crate) fn rudder(position: &Bound<'_, PyAny>, area: f64) -> PyResult<Rudder> {
     let p = vec3(position, "position")?;
-    let (area, ar, stall) =
-        (scalar(area, "area")?, scalar(aspect_ratio, "aspect_ratio")?, scalar(stall_angle, "stall_angle")?);
-    let mut r = Rudder::new(Point3::from(p.cast()), area as f32);
-    r.aspect_ratio = ar as f32;
-    r.stall_angle = stall as f32;
-    Ok(r)
+    Ok(Rudder::new(Point3::from(p.cast()), scalar(area, "area")? as f32))
 }
 
 /// A throttle in `[−1, 1]` (full astern to full ahead); outside it is an error, not a clamp.

@@ -232,7 +232,8 @@ class _Task:
         self.batch.reset(i, water=water, position=self.design.position, rotation=rotation)
         self.target[i] = 0
         self.steps[i] = 0
-        self.state[i] = self.batch.state()[i]
+        # The other rows are already the boats' states: the last step wrote them.
+        self.batch.state(out=self.state)
         self.distance[i] = float(np.hypot(*(self.waypoints[i, 0] - self.state[i, [0, 2]])))
         self.track[i] = [(float(self.state[i, 0]), float(self.state[i, 2]))]
 
@@ -244,7 +245,7 @@ class _Task:
         c = self.config
         on = np.ones(self.n, dtype=bool) if active is None else active
         a = np.clip(np.asarray(actions, dtype=np.float32).reshape(self.n, 2), self.low, self.high)
-        self.batch.step(a.astype(np.float64), c.frame_skip, out=self.state, active=on)
+        self.batch.step(a, c.frame_skip, out=self.state, active=on)
         self.steps += on
         for i in np.flatnonzero(on) if self.keep_track else ():
             self.track[i].append((float(self.state[i, 0]), float(self.state[i, 2])))
