@@ -240,7 +240,9 @@ pub(crate) fn sum_blocks<T: Real, V: PassVisitor<T>, S: PieceSink<T>>(
             let (corners, triangles) = (&block.corners, &block.triangles);
             sink.whole(WholeTriangles::new(b, corners, heights, triangles, &masks.whole, frame));
         }
-        if V::VISITS_DRY {
+        // Most blocks the waterline crosses have no lane dry: the air drag's lanes would
+        // all add zero.
+        if V::VISITS_DRY && masks.dry.iter().any(|&m| m != zero) {
             visitor.dry_lanes(block, offset, &masks.dry);
         }
         if crossed.iter().fold(0, |a, &c| a | c) == 0 {

@@ -188,8 +188,10 @@ pub struct StepBuffers<'a, T: nalgebra::Scalar> {
     /// (one per vertex); still water does not touch it (the heights there are linear in
     /// the body-frame position and never stored).
     pub heights: &'a mut [T],
-    /// World positions of the vertices, m: written (one per vertex) only when a
-    /// hydrodynamic term reads the water's velocity and that velocity is not uniform.
+    /// World positions of the vertices, m: one per vertex when a hydrodynamic term reads
+    /// the water's velocity and that velocity is not uniform, written at the vertices whose
+    /// velocity the step asks the water for apart from their pressure heads (all of them
+    /// for waves summed at each vertex; only the last few for waves on a grid).
     pub points_ws: &'a mut [Point3<T>],
     /// The water's velocity at the vertices of the triangles that touch the water, m/s
     /// ([`WaterSurface::velocity_at`]; NaN at the others). One per vertex under the same
@@ -618,8 +620,10 @@ fn velocities_of_group<T: Real, W: WaterSurface<T> + ?Sized>(
 /// lanes. `Some(l)`, and nothing written, when velocity `l` is not finite.
 #[inline(always)]
 fn to_body_lanes<T: Real>(r: &Matrix3<T>, u: &[Vector3<T>; LANES], out: &mut [Vector3<T>]) -> Option<usize> {
-    if let Some(l) = u[..out.len()].iter().position(|u| !u.iter().all(|c| c.is_finite())) {
-        return Some(l);
+    // One test of all the lanes (vector code), and the search only when one fails.
+    let finite = u[..out.len()].iter().fold(true, |all, u| all & u.x.is_finite() & u.y.is_finite() & u.z.is_finite());
+    if !finite {
+        return u.iter().position(|u| !u.iter().all(|c| c.is_finite()));
     }
     let (x, y, z) = (u.map(|u| u.x), u.map(|u| u.y), u.map(|u| u.z));
     for (l, out) in out.iter_mut().enumerate() {
@@ -726,11 +730,6 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             for l in 0..LANES {
                 (world_x[l], world_y[l], world_z[l]) = (com_ws.x + x[l], com_ws.y + y[l], com_ws.z + z[l]);
             }
-            if let Some(ws) = ws_chunks.get_mut(c) {
-                for l in 0..LANES {
-                    ws[l] = com_ws + Vector3::new(x[l], y[l], z[l]);
-                }
-            }
             water.elevation_lanes(&world_x, &world_z, time, h)?;
             for l in 0..LANES {
                 highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
@@ -752,6 +751,10 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                         *a = Vector3::new(h, nan, nan);
                     }
                     pending += LANES;
+                    // Only the pending vertices' world points are read (by the velocity pass).
+                    for (l, ws) in ws_chunks[c].iter_mut().enumerate() {
+                        *ws = Point3::new(world_x[l], world_y[l], world_z[l]);
+                    }
                 }
             } else {
                 water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;

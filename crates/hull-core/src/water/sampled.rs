@@ -271,11 +271,13 @@ pub(crate) fn sample_airy<'d, T: Real>(
     // Each component's phase walks along the rows by rotation (`Phases`), kept at the end of
     // `data`; the elevations go to its first `nodes` entries for now, and to the records once
     // their size is known.
-    let phase_room = n.saturating_mul(PHASE_FLOATS);
+    // and their `cos θ`, `sin θ` at a run of eight nodes after them.
+    let phase_room = n.saturating_mul(PHASE_FLOATS + 2 * QUERY_LANES);
     if data.len() < nodes.saturating_add(phase_room) {
         return Ok(None);
     }
     let (data, phase_data) = data.split_at_mut(data.len() - phase_room);
+    let (phase_data, phase_waves) = phase_data.split_at_mut(n * PHASE_FLOATS);
     let mut phases = Phases::new(waves.components, &layout, phase_data);
     // The elevation on the nodes first: its highest value bounds the depth the levels must
     // reach.
@@ -338,26 +340,25 @@ pub(crate) fn sample_airy<'d, T: Real>(
     // Per level, the quantities with `cos θ` (the pressure's `P, P'`, the horizontal
     // velocity's `u_x, u_x', u_z, u_z'`), then those with `sin θ` (`u_y, u_y'`).
     let cos_planes = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { 4 } else { 0 };
-    // Per row and run of eight nodes: every component's sums into `sums` (by quantity, then
-    // lane: vector code), then out to the eight records.
+    // Per row and run of eight nodes: every component's `cos θ` and `sin θ` into `waves`
+    // first, then each quantity's sum over the components, a few quantities at a time in
+    // registers (`weighted_sums`), then out to the eight records. (Summing component by
+    // component into every quantity's sum loaded and stored each sum every time.)
+    let (waves_data, _) = phase_waves.as_chunks_mut::<QUERY_LANES>();
     let mut sums = [[T::zero(); QUERY_LANES]; MAX_QUANTITIES];
     for row in (0..layout.nz).filter(|_| quantities > 0) {
         for first in (0..layout.nx).step_by(QUERY_LANES) {
             phases.anchor(waves.components, &layout, row, first, time);
-            let sums = &mut sums[..quantities];
-            for s in sums.iter_mut() {
-                *s = [T::zero(); QUERY_LANES];
-            }
-            for (coefficients, k) in table_data.chunks_exact(quantities).zip(0..) {
+            for (k, pair) in (0..n).zip(waves_data.chunks_exact_mut(2)) {
                 let (sin, cos) = phases.next_chunk(k);
-                for (level_sums, level_coefficients) in
-                    sums.chunks_exact_mut(per_level).zip(coefficients.chunks_exact(per_level))
-                {
-                    let (with_cos, with_sin) = level_sums.split_at_mut(cos_planes);
-                    let (cos_coefficients, sin_coefficients) = level_coefficients.split_at(cos_planes);
-                    accumulate(with_cos, cos_coefficients, &cos);
-                    accumulate(with_sin, sin_coefficients, &sin);
-                }
+                (pair[0], pair[1]) = (cos, sin);
+            }
+            let waves_data = &waves_data[..2 * n];
+            for (level, level_sums) in sums[..quantities].chunks_exact_mut(per_level).enumerate() {
+                let (with_cos, with_sin) = level_sums.split_at_mut(cos_planes);
+                let q = level * per_level;
+                weighted_sums(waves_data, 0, table_data, quantities, q, with_cos);
+                weighted_sums(waves_data, 1, table_data, quantities, q + cos_planes, with_sin);
             }
             for l in 0..QUERY_LANES.min(layout.nx - first) {
                 let out = &mut records_data[(row * layout.nx + first + l) * record + 1..][..quantities];
@@ -451,14 +452,53 @@ impl<'p, T: Real> Phases<'p, T> {
     }
 }
 
-/// `sums[q] += coefficients[q] · wave`, lane by lane.
+/// `out[g][l] = Σ_k table[k · stride + q + g] · waves[2k + which][l]`: the sums over the
+/// components of `out.len()` quantities from `q` on, at eight nodes, `which` choosing each
+/// component's `cos θ` (0) or `sin θ` (1). Every sum takes the components in order.
 #[inline(always)]
-fn accumulate<T: Real>(sums: &mut [[T; QUERY_LANES]], coefficients: &[T], wave: &[T; QUERY_LANES]) {
-    for (sum, &coefficient) in sums.iter_mut().zip(coefficients) {
-        for l in 0..QUERY_LANES {
-            sum[l] += coefficient * wave[l];
+fn weighted_sums<T: Real>(
+    waves: &[[T; QUERY_LANES]],
+    which: usize,
+    table: &[T],
+    stride: usize,
+    q: usize,
+    out: &mut [[T; QUERY_LANES]],
+) {
+    let mut done = 0;
+    while done < out.len() {
+        let rest = &mut out[done..];
+        done += match rest.len() {
+            1 => weighted_group::<T, 1>(waves, which, table, stride, q + done, rest),
+            2 => weighted_group::<T, 2>(waves, which, table, stride, q + done, rest),
+            3 => weighted_group::<T, 3>(waves, which, table, stride, q + done, rest),
+            _ => weighted_group::<T, 4>(waves, which, table, stride, q + done, rest),
+        };
+    }
+}
+
+/// [`weighted_sums`] of `G` quantities, their sums held in registers over the components;
+/// returns `G`.
+#[inline(always)]
+fn weighted_group<T: Real, const G: usize>(
+    waves: &[[T; QUERY_LANES]],
+    which: usize,
+    table: &[T],
+    stride: usize,
+    q: usize,
+    out: &mut [[T; QUERY_LANES]],
+) -> usize {
+    let mut sums = [[T::zero(); QUERY_LANES]; G];
+    for (pair, coefficients) in waves.chunks_exact(2).zip(table.chunks_exact(stride)) {
+        let wave = &pair[which];
+        let coefficients: &[T; G] = coefficients[q..q + G].try_into().expect("G coefficients");
+        for g in 0..G {
+            for l in 0..QUERY_LANES {
+                sums[g][l] += coefficients[g] * wave[l];
+            }
         }
     }
+    out[..G].copy_from_slice(&sums);
+    G
 }
 
 /// Each component's coefficients at the levels `ζ_m = −m Δ`, in the records' order, per
@@ -914,6 +954,10 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
     /// [`SampledWaves::velocity_lanes`]), the head at the wet ones (as
     /// [`SampledWaves::pressure_head_lanes`], bit for bit: the same sums in the same order).
     /// Otherwise `Ok(false)`, as the default.
+    ///
+    /// Inlined into the step's height pass, so that the cells found there for the
+    /// elevations are not found again here.
+    #[inline(always)]
     fn pressure_head_and_velocity_lanes(
         &self,
         x: &[T; QUERY_LANES],
