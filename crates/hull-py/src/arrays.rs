@@ -67,6 +67,30 @@ pub fn vec3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector3<f64>> {
     Ok(Vector3::new(data[0], data[1], data[2]))
 }
 
+/// A time step for a rapier world, which is f32: positive, finite, and normal in f32 (a
+/// step that rounds to zero or to infinity there would step on it); an `ArgumentError`
+/// naming `dt` otherwise.
+pub fn time_step_f32(dt: f64) -> PyResult<f32> {
+    if dt.is_finite() && dt > 0.0 && (dt as f32).is_normal() {
+        Ok(dt as f32)
+    } else {
+        Err(argument(format!(
+            "dt: expected a positive time step (s) that is normal in f32, 1.2e-38 to 3.4e38, got {dt}"
+        )))
+    }
+}
+
+/// A 3-vector argument `name` for a rapier world, which is f32: finite and within f32's
+/// range (±3.4e38), where it would otherwise turn into an infinity; an `ArgumentError`
+/// naming the argument and the range otherwise.
+pub fn vec3_f32(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector3<f64>> {
+    let v = vec3(obj, name)?;
+    if v.iter().any(|x| x.abs() >= f32::MAX as f64) {
+        return Err(argument(format!("{name}: expected values within ±3.4e38 (f32), got {:?}", [v.x, v.y, v.z])));
+    }
+    Ok(v)
+}
+
 /// A finite float scalar.
 pub fn scalar(value: f64, name: &str) -> PyResult<f64> {
     if value.is_finite() { Ok(value) } else { Err(argument(format!("{name}: expected a finite number, got {value}"))) }

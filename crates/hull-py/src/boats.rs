@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::RigidBodyHandle;
 
-use crate::arrays::{floats, non_negative, non_negative_or, vec3};
+use crate::arrays::{floats, non_negative, non_negative_or, time_step_f32, vec3_f32};
 use crate::errors::{argument, water as water_err};
 use crate::hull::{PyHull, cores};
 use crate::water::{AnyWater, FlatWater, Water, WaterKind, water_of};
@@ -184,10 +184,7 @@ impl BoatBatch {
         if n == 0 || n > MAX_BOATS {
             return Err(argument(format!("n: expected at least one boat and at most {MAX_BOATS}, got {n}")));
         }
-        // The worlds step in f32: a step that is zero or infinite there is refused too.
-        if !(dt.is_finite() && dt > 0.0 && (dt as f32).is_normal()) {
-            return Err(argument(format!("dt: expected a positive time step (s, normal in f32), got {dt}")));
-        }
+        let dt = time_step_f32(dt)?;
         if !(gravity.is_finite() && gravity >= 0.0) {
             return Err(argument(format!("gravity: expected g ≥ 0 (m/s², acting along -Y), got {gravity}")));
         }
@@ -242,7 +239,7 @@ impl BoatBatch {
             spec,
             thrusters,
             rudders,
-            dt: dt as f32,
+            dt,
             gravity: gravity as f32,
             boats: Vec::with_capacity(n),
             waters: Vec::with_capacity(n),
@@ -278,15 +275,7 @@ impl BoatBatch {
             _ => self.waters[i].clone_ref(py),
         };
         let vector = |v: Option<&Bound<'_, PyAny>>, name: &str| -> PyResult<Vector3<f64>> {
-            let v = v.map_or(Ok(Vector3::zeros()), |v| vec3(v, name))?;
-            // The worlds are f32: a value beyond its range would be an infinity there.
-            if v.iter().any(|x| x.abs() >= f32::MAX as f64) {
-                return Err(argument(format!(
-                    "{name}: expected values within ±3.4e38 (f32), got {:?}",
-                    [v.x, v.y, v.z]
-                )));
-            }
-            Ok(v)
+            v.map_or(Ok(Vector3::zeros()), |v| vec3_f32(v, name))
         };
         let position = vector(position, "position")?;
         let q = rotation.map_or(Ok(UnitQuaternion::identity()), |r| crate::arrays::rotation(r, "rotation"))?;

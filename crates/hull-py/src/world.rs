@@ -14,7 +14,7 @@ use rapier3d::math::{Pose, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::{ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle};
 
-use crate::arrays::{floats, non_negative, non_negative_or, rotation, scalar, to_numpy, vec3};
+use crate::arrays::{floats, non_negative, non_negative_or, rotation, scalar, time_step_f32, to_numpy, vec3, vec3_f32};
 use crate::errors::{argument, water as water_err};
 use crate::hull::PyHull;
 use crate::solver::{Forces, Params};
@@ -260,6 +260,10 @@ impl<'py> Progress<'py> {
 }
 
 /// A rapier3d world with water: bodies float, collide, and can be driven.
+///
+/// rapier steps in f32: `dt` must be normal there (about 1.2e-38 to 3.4e38 s), and
+/// positions, velocities, gravity and the seabed within ±3.4e38; anything else is an
+/// `ArgumentError` naming the argument, not an infinity handed to rapier.
 #[pyclass(module = "hull._hull", unsendable)]
 pub struct World {
     world: PhysicsWorld,
@@ -431,16 +435,14 @@ impl World {
         water: Option<&Bound<'_, PyAny>>,
         seabed: Option<f64>,
     ) -> PyResult<Self> {
-        let gravity = gravity.map_or(Ok(Vector3::new(0.0, -9.81, 0.0)), |g| vec3(g, "gravity"))?;
+        let gravity = gravity.map_or(Ok(Vector3::new(0.0, -9.81, 0.0)), |g| vec3_f32(g, "gravity"))?;
         if gravity.x != 0.0 || gravity.z != 0.0 || gravity.y > 0.0 {
             return Err(argument(
                 "gravity: the water's surface is horizontal (Y up), so gravity must be (0, -g, 0) with g ≥ 0",
             ));
         }
-        let dt = scalar(dt, "dt")?;
-        if dt <= 0.0 {
-            return Err(argument(format!("dt: expected a positive time step, got {dt}")));
-        }
+        // The world steps in f32: a step that is zero or infinite there is refused too.
+        let dt = time_step_f32(dt)?;
         let water_object: Py<PyAny> = match water {
             Some(w) if !w.is_none() => w.clone().unbind(),
             _ => Py::new(py, FlatWater(Water::new(crate::water::WaterKind::Flat { level: 0.0 }, 1025.0, None, 9.81)?))?
@@ -449,9 +451,13 @@ impl World {
         let water = water_of(water_object.bind(py))?.clone();
         let surface = water.spec.build::<f32>().map_err(water_err)?;
         let mut world = PhysicsWorld { gravity: glam(&gravity), ..Default::default() };
-        world.integration_parameters.dt = dt as f32;
+        world.integration_parameters.dt = dt;
         if let Some(level) = seabed {
-            let level = scalar(level, "seabed")? as f32;
+            let level = scalar(level, "seabed")?;
+            if level.abs() >= f32::MAX as f64 {
+                return Err(argument(format!("seabed: expected a level within ±3.4e38 m (f32), got {level}")));
+            }
+            let level = level as f32;
             world.insert(
                 RigidBodyBuilder::fixed().translation(Vector::new(0.0, level - 0.5, 0.0)),
                 ColliderBuilder::cuboid(1.0e4, 0.5, 1.0e4),
@@ -503,7 +509,7 @@ impl World {
             (added_mass, radiation_damping),
             radiation,
         )?;
-        let position = position.map_or(Ok(Vector3::zeros()), |p| vec3(p, "position"))?;
+        let position = position.map_or(Ok(Vector3::zeros()), |p| vec3_f32(p, "position"))?;
         let rotation = rotation.map_or(Ok(UnitQuaternion::identity()), |r| crate::arrays::rotation(r, "rotation"))?;
         let mut this = slf.borrow_mut();
         let World { world, floating, .. } = &mut *this;
@@ -837,7 +843,7 @@ impl Body {
     }
     #[setter]
     fn set_position(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let p = vec3(value, "position")?;
+        let p = vec3_f32(value, "position")?;
         self.with_mut(py, |w, body, floating| {
             w.world.bodies[body].set_translation(glam(&p), true);
             w.floating.reset_history(floating);
@@ -874,7 +880,7 @@ impl Body {
     }
     #[setter]
     fn set_linear_velocity(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let v = vec3(value, "linear_velocity")?;
+        let v = vec3_f32(value, "linear_velocity")?;
         self.with_mut(py, |w, body, _| {
             w.world.bodies[body].set_linvel(glam(&v), true);
             Ok(())
@@ -889,7 +895,7 @@ impl Body {
     }
     #[setter]
     fn set_angular_velocity(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let v = vec3(value, "angular_velocity")?;
+        let v = vec3_f32(value, "angular_velocity")?;
         self.with_mut(py, |w, body, _| {
             w.world.bodies[body].set_angvel(glam(&v), true);
             Ok(())

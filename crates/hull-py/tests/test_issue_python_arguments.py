@@ -54,3 +54,28 @@ def test_analysis_helpers_refuse_what_they_cannot_solve(box_hull: hull.Hull) -> 
         hull.equilibrium(box_hull, 100.0, [0.0, 1j, 0.0])
     with pytest.raises(hull.ArgumentError, match="heel_deg: expected real numbers"):
         hull.gz_curve(box_hull, 100.0, None, [0.0, 1j])
+
+
+def test_world_refuses_what_f32_cannot_hold(box_hull: hull.Hull) -> None:
+    """The world steps in f32: a step that is zero or infinite there, and positions,
+    velocities, gravity or a seabed beyond f32's range, would reach rapier as zeros and
+    infinities. They are refused by name, as `BoatBatch` refuses them."""
+    for dt in (1e-50, 1e300, 1e-40):
+        with pytest.raises(hull.ArgumentError, match=r"^dt: expected a positive time step \(s\) that is normal in f32"):
+            hull.World(dt=dt)
+    with pytest.raises(hull.ArgumentError, match=r"^gravity: expected values within ±3.4e38 \(f32\)"):
+        hull.World(gravity=(0.0, -1e39, 0.0))
+    with pytest.raises(hull.ArgumentError, match=r"^seabed: expected a level within ±3.4e38 m \(f32\)"):
+        hull.World(seabed=-1e39)
+    world = hull.World(dt=1e-3)
+    assert world.dt == pytest.approx(1e-3)
+    with pytest.raises(hull.ArgumentError, match=r"^position: expected values within ±3.4e38 \(f32\)"):
+        world.add_body(box_hull, 500.0, position=(0.0, 1e39, 0.0))
+    body = world.add_body(box_hull, 500.0)
+    for name in ("position", "linear_velocity", "angular_velocity"):
+        with pytest.raises(hull.ArgumentError, match=rf"^{name}: expected values within ±3.4e38 \(f32\)"):
+            setattr(body, name, (1e39, 0.0, 0.0))
+    world.step(3)
+    assert all(abs(x) < 1e3 for x in body.position)
+    with pytest.raises(hull.ArgumentError, match=r"^dt: expected a positive time step \(s\) that is normal in f32"):
+        hull.BoatBatch(box_hull, 500.0, 2, dt=1e-50)

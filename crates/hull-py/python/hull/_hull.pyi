@@ -580,7 +580,11 @@ class RunResult:
 
 @final
 class World:
-    """A rapier3d world with water (hull-rapier): bodies float, collide and can be driven."""
+    """A rapier3d world with water (hull-rapier): bodies float, collide and can be driven.
+
+    rapier steps in f32: ``dt`` must be normal there (about 1.2e-38 to 3.4e38 s), and
+    positions, velocities, gravity and the seabed within ±3.4e38; anything else is an
+    ``ArgumentError`` naming the argument."""
 
     def __new__(
         cls,
