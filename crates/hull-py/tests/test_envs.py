@@ -297,13 +297,17 @@ def test_boat_batch_releases_the_gil_while_stepping() -> None:
 
     boat = hull.Hull.wigley(5.0, 1.4, 0.4, 0.5, nx=12, ny=5)
     batch = hull.BoatBatch(boat, 1200.0, 4, radiation=False, threads=1)
+    # Enough steps for about half a second on this machine, whatever its speed.
+    began = time.perf_counter()
+    batch.step(np.zeros((4, 0)), 200)
+    steps = max(200, int(200 * 0.5 / max(time.perf_counter() - began, 1e-6)))
     span: list[float] = []
     done = threading.Event()
 
     def step() -> None:
         try:
             span.append(time.perf_counter())
-            batch.step(np.zeros((4, 0)), 4000)  # a batch made on another thread: usable here
+            batch.step(np.zeros((4, 0)), steps)  # a batch made on another thread: usable here
             span.append(time.perf_counter())
         finally:
             done.set()
