@@ -85,10 +85,15 @@ pub fn time_step_f32(dt: f64) -> PyResult<f32> {
 /// naming the argument and the range otherwise.
 pub fn vec3_f32(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector3<f64>> {
     let v = vec3(obj, name)?;
-    if v.iter().any(|x| x.abs() >= f32::MAX as f64) {
+    if !v.iter().all(|&x| within_f32(x)) {
         return Err(argument(format!("{name}: expected values within ±3.4e38 (f32), got {:?}", [v.x, v.y, v.z])));
     }
     Ok(v)
+}
+
+/// Whether a finite `x` stays finite as an f32 (`|x| < f32::MAX`).
+pub fn within_f32(x: f64) -> bool {
+    x.abs() < f32::MAX as f64
 }
 
 /// A finite float scalar.

@@ -14,7 +14,9 @@ use rapier3d::math::{Pose, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::{ColliderBuilder, MassProperties, RigidBodyBuilder, RigidBodyHandle};
 
-use crate::arrays::{floats, non_negative, non_negative_or, rotation, scalar, time_step_f32, to_numpy, vec3, vec3_f32};
+use crate::arrays::{
+    floats, non_negative, non_negative_or, rotation, scalar, time_step_f32, to_numpy, vec3, vec3_f32, within_f32,
+};
 use crate::errors::{argument, water as water_err};
 use crate::hull::PyHull;
 use crate::solver::{Forces, Params};
@@ -454,7 +456,7 @@ impl World {
         world.integration_parameters.dt = dt;
         if let Some(level) = seabed {
             let level = scalar(level, "seabed")?;
-            if level.abs() >= f32::MAX as f64 {
+            if !within_f32(level) {
                 return Err(argument(format!("seabed: expected a level within ±3.4e38 m (f32), got {level}")));
             }
             let level = level as f32;

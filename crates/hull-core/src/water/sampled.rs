@@ -270,8 +270,8 @@ pub(crate) fn sample_airy<'d, T: Real>(
     let nodes = layout.nx * layout.nz;
     // Each component's phase walks along the rows by rotation (`Phases`), kept at the end of
     // `data`; the elevations go to its first `nodes` entries for now, and to the records once
-    // their size is known.
-    // and their `cos θ`, `sin θ` at a run of eight nodes after them.
+    // their size is known. Each component's `cos θ`, `sin θ` at the current run of eight
+    // nodes follow the phases.
     let phase_room = n.saturating_mul(PHASE_FLOATS + 2 * QUERY_LANES);
     if data.len() < nodes.saturating_add(phase_room) {
         return Ok(None);
@@ -342,8 +342,8 @@ pub(crate) fn sample_airy<'d, T: Real>(
     let cos_planes = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { 4 } else { 0 };
     // Per row and run of eight nodes: every component's `cos θ` and `sin θ` into `waves`
     // first, then each quantity's sum over the components, a few quantities at a time in
-    // registers (`weighted_sums`), then out to the eight records. (Summing component by
-    // component into every quantity's sum loaded and stored each sum every time.)
+    // registers (`weighted_sums`), then out to the eight records. (Adding each component
+    // to every quantity's sum in turn loaded and stored all the sums once per component.)
     let (waves_data, _) = phase_waves.as_chunks_mut::<QUERY_LANES>();
     let mut sums = [[T::zero(); QUERY_LANES]; MAX_QUANTITIES];
     for row in (0..layout.nz).filter(|_| quantities > 0) {
