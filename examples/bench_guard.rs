@@ -15,6 +15,8 @@
 //!   not budgeted);
 //! - `wigley_all`, `wigley_sea`: `all_no_pieces` and `sea` on the 9 478-triangle Wigley hull
 //!   at 30° heel (issue 17's workload: the sea against flat water, every force on);
+//! - `boat_sea`: `sea` on the envs' 998-triangle boat in its 16-component sea, whose waves
+//!   the step sums at the vertices (the default for a hull this small against the waves);
 //! - `fleet`: `FloatingBodySet::update_world` on the 100 Wigley boats of
 //!   `benches/bodies.rs` (998 triangles each, one shared hull, every force on, no pieces).
 //!
@@ -25,8 +27,8 @@ use hull_core::water::{AiryWaves, FlatWater, HeightField, WaveComponent, WavePre
 use hull_core::{BodyMotion, BodyPose, Fluid, Hull, HydrodynamicParams, Scratch, StepInput, WaterForces};
 use hull_rapier::FloatingBodySet;
 use hull_validation::workload::{
-    FleetHull, bench_grid, bench_sea, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet,
-    wigley_heeled, wigley_hull,
+    FleetHull, bench_grid, bench_sea, boat_hull, boat_pose, boat_sea, every_force, fleet_triangles, heeled_pose,
+    icosphere, wigley_fleet, wigley_heeled, wigley_hull,
 };
 use rapier3d::prelude::PhysicsWorld;
 use std::hint::black_box;
@@ -151,17 +153,27 @@ fn main() {
     // show the per-call costs when profiling by hand.
     let subdivisions = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(5);
     // The Wigley hull at 30° heel for the `wigley_*` modes (issue 17's sea workload).
+    // The envs' boat for `boat_sea`.
     let wigley = mode.starts_with("wigley_");
-    let hull = if wigley { wigley_hull::<f32>() } else { icosphere::<f32>(subdivisions) };
+    let boat = mode == "boat_sea";
+    let hull = match (wigley, boat) {
+        (true, _) => wigley_hull::<f32>(),
+        (_, true) => boat_hull::<f32>(),
+        _ => icosphere::<f32>(subdivisions),
+    };
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let pose = if wigley { wigley_heeled::<f32>() } else { heeled_pose::<f32>() };
+    let pose = match (wigley, boat) {
+        (true, _) => wigley_heeled::<f32>(),
+        (_, true) => boat_pose::<f32>(),
+        _ => heeled_pose::<f32>(),
+    };
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
     // The benches' grid: 65 × 65 at 0.1 m around the body, filled from 8 Airy components.
     let grid = bench_grid();
     let (motion, params) = every_force::<f32>();
-    let sea = bench_sea();
+    let sea = if boat { boat_sea() } else { bench_sea() };
     let sea_surface = sea.clone().with_pressure(WavePressure::SurfaceFollowing);
     for _ in 0..=ITERATIONS {
         let out = match mode.as_str() {
@@ -174,7 +186,9 @@ fn main() {
                 black_box(guarded_read(&scratch, &view));
                 out
             }
-            "sea" | "wigley_sea" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params),
+            "sea" | "wigley_sea" | "boat_sea" => {
+                guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea, &fluid, &params)
+            }
             "sea_surface" => guarded_sea(&mut scratch, &view, black_box(&pose), &motion, &sea_surface, &fluid, &params),
             "heightfield" => guarded_height_field(&mut scratch, &view, black_box(&pose), &grid, &fluid),
             "no_pieces" => guarded_no_pieces(&mut scratch, &view, black_box(&pose), &water, &fluid),

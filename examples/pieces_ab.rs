@@ -6,14 +6,15 @@
 //! each variant's time (ns per hull triangle; for the fleets of 100 boats, per triangle of
 //! all of them, through `FloatingBodySet::update_world`) and the medians of the per-round
 //! ratios to the step without pieces. The last workload is issue 17's: every force in the
-//! benches' 32-component sea against flat water. An argument runs only the workloads whose
-//! name contains it (`-- sea`).
+//! benches' 32-component sea against flat water, then the envs' 998-triangle boat in its
+//! 16-component sea, summed at the vertices. An argument runs only the workloads whose name
+//! contains it (`-- sea`).
 
 use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{BodyPose, HydrodynamicParams, OwnedHull, Scratch, StepInput};
 use hull_validation::workload::{
-    FleetHull, bench_grid, bench_sea, every_force, fleet_triangles, heeled_pose, icosphere, wigley_fleet, wigley_grid,
-    wigley_heeled, wigley_hull,
+    FleetHull, bench_grid, bench_sea, boat_hull, boat_pose, boat_sea, every_force, fleet_triangles, heeled_pose,
+    icosphere, wigley_fleet, wigley_grid, wigley_heeled, wigley_hull,
 };
 use std::hint::black_box;
 use std::time::Instant;
@@ -112,6 +113,34 @@ fn seas() {
     );
 }
 
+/// Every force on the envs' 998-triangle boat in flat water and in its 16-component sea,
+/// whose waves are summed at the vertices (the grid does not pay for a hull this small), in
+/// alternation over 64 instants in 14 s.
+fn boat_seas() {
+    let (hull, pose) = (boat_hull::<f32>(), boat_pose::<f32>());
+    let view = hull.as_hull();
+    let n = view.triangles().len();
+    let (flat, sea) = (FlatWater::new(0.0f32), boat_sea());
+    let (motion, params) = every_force::<f32>();
+    let still = StepInput::new(pose, &flat).dt(1.0 / 30.0).motion(motion).params(params);
+    let waves = StepInput::new(pose, &sea).dt(1.0 / 30.0).motion(motion).params(params);
+    let (mut a, mut b) = (Scratch::new(&view), Scratch::new(&view));
+    let mut instant = 0u32;
+    rounds(
+        &format!("envs' boat, every force: flat / sea 16 summed at the vertices, {n}"),
+        n,
+        512,
+        &mut [
+            ("flat", &mut || _ = black_box(a.compute(&view, black_box(&still)))),
+            ("sea over 14 s", &mut || {
+                instant = (instant + 1) % 64;
+                let at = waves.time(instant as f32 * (14.0 / 64.0));
+                _ = black_box(b.compute(&view, black_box(&at)));
+            }),
+        ],
+    );
+}
+
 fn main() {
     let flat = FlatWater::new(0.0f32);
     let grid = bench_grid();
@@ -146,4 +175,5 @@ fn main() {
         );
     }
     seas();
+    boat_seas();
 }

@@ -80,6 +80,33 @@ pub fn wigley_heeled<T: Real>() -> BodyPose<T> {
     )
 }
 
+/// The gymnasium envs' default boat (`hull.envs.default_hull`): a Wigley hull 5 m long,
+/// 1.4 m beam, 0.4 m draft, 0.5 m freeboard, 998 triangles, in `T`.
+pub fn boat_hull<T: Real>() -> OwnedHull<T> {
+    let hull = shapes::wigley(5.0f64, 1.4, 0.4, 0.5, 20, 8).expect("a Wigley hull is valid");
+    OwnedHull::new(hull.vertices().iter().map(|p| p.map(T::lit)).collect(), hull.triangles().to_vec())
+        .expect("a Wigley hull rounded to f32 is still a valid hull")
+}
+
+/// [`boat_hull`] at its design waterline, heeled 10° and trimmed 2°, centre of mass at the
+/// body origin.
+pub fn boat_pose<T: Real>() -> BodyPose<T> {
+    BodyPose::new(
+        Isometry3::from_parts(
+            Translation3::new(T::lit(2.0), T::zero(), T::lit(1.0)),
+            UnitQuaternion::from_euler_angles(T::lit(10f64.to_radians()), T::zero(), T::lit(2f64.to_radians())),
+        ),
+        Point3::origin(),
+    )
+}
+
+/// A sea of the envs' middle range for [`boat_hull`]: JONSWAP, Hs 0.6 m, Tp 4.5 s, 16
+/// components. Its shortest waves (2.5 m) are short against the boat, so the step sums the
+/// waves at the vertices (a grid would have more nodes than the hull has vertices).
+pub fn boat_sea() -> AiryWaves<f32, Vec<WaveComponent<f32>>> {
+    SeaState::jonswap(0.6, 4.5, 3.3).with_seed(7).airy::<f32>(16).expect("a valid sea")
+}
+
 /// The unit icosphere with `20 · 4^subdivisions` triangles, built in f64 and rounded to `T`.
 pub fn icosphere<T: Real>(subdivisions: u32) -> OwnedHull<T> {
     let hull = shapes::icosphere(1.0f64, subdivisions).expect("an icosphere is a valid hull");

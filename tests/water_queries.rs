@@ -1,7 +1,8 @@
 //! The water queries the steps use besides `elevation`: the height field's batched queries
 //! (`elevations`, `elevation_lanes`) give the point query's heights to the bit, errors
 //! included; every surface's `elevation_bounds` hold wherever it is asked; and the blocks the
-//! step without pieces skips above the water's highest elevation change no bit of its result.
+//! step without pieces skips above the water's highest elevation change no bit of its result;
+//! nor does the deep-water waves' answering heads and velocities in one sum.
 
 use hull_core::nalgebra::{Isometry3, Point3, Vector3};
 use hull_core::water::{
@@ -280,7 +281,8 @@ fn a_surface_above_its_own_bounds_is_an_error() {
 
 /// The waves' lanes give the point queries' values to the bit: `elevation_lanes` and
 /// `elevations` against `elevation`, `velocity_lanes` against `velocity_at` (deep and finite
-/// depth, with a current), `pressure_head_lanes` against `pressure_heads`, in f32 and f64,
+/// depth, with a current), `pressure_head_lanes` against `pressure_heads`, and
+/// `pressure_head_and_velocity_lanes` against the two apart, in f32 and f64,
 /// at phases within the polynomial code's range and beyond it (libm's).
 #[test]
 fn wave_lanes_give_the_point_queries_bits() {
@@ -330,6 +332,22 @@ fn wave_lanes_give_the_point_queries_bits() {
                     water.pressure_heads(&p[l..=l], t, &mut one).unwrap();
                     assert_eq!(heads[l], one[0], "{name} head, round {round}");
                 }
+                // Both at once: deep water answers both, the same bits as apart; finite depth
+                // declines and gives the head alone. Also a group wholly above the surface.
+                for lift in [0.0, 5.0] {
+                    let above: [T; QUERY_LANES] = core::array::from_fn(|l| heights[l] + T::lit(lift));
+                    let y_above: [T; QUERY_LANES] = core::array::from_fn(|l| y[l] + T::lit(lift));
+                    let (mut apart, mut both) = (above, above);
+                    water.pressure_head_lanes(&x, &y_above, &z, t, &mut apart).unwrap();
+                    let mut u_apart = [Vector3::zeros(); QUERY_LANES];
+                    water.velocity_lanes(&x, &y_above, &z, &above, t, &mut u_apart);
+                    let mut u_both = [Vector3::repeat(T::lit(7.0)); QUERY_LANES];
+                    let answered = water.pressure_head_and_velocity_lanes(&x, &y_above, &z, t, &mut both, &mut u_both);
+                    assert_eq!(answered.unwrap(), name == "deep", "{name}, round {round}");
+                    assert_eq!(both, apart, "{name} heads with velocities, round {round}, lift {lift}");
+                    let expected = if name == "deep" { u_apart } else { [Vector3::repeat(T::lit(7.0)); QUERY_LANES] };
+                    assert_eq!(u_both, expected, "{name} velocities with heads, round {round}, lift {lift}");
+                }
             }
             let heights: [T; QUERY_LANES] = core::array::from_fn(|l| p[l].y - deep.elevation(x[l], z[l], t).unwrap());
             let mut u = [Vector3::zeros(); QUERY_LANES];
@@ -344,4 +362,141 @@ fn wave_lanes_give_the_point_queries_bits() {
     check::<f32>(1.0);
     check::<f64>(2.0e4);
     check::<f32>(300.0);
+}
+
+/// Waves with every query forwarded but `pressure_head_and_velocity_lanes`, so that the step
+/// asks the velocities apart, at the vertices of the wet triangles only.
+struct HeadsApart<W>(W);
+
+impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for HeadsApart<W> {
+    fn elevation(&self, x: T, z: T, time: T) -> Result<T, WaterError> {
+        self.0.elevation(x, z, time)
+    }
+    fn elevations(&self, points: &[Point3<T>], time: T, out: &mut [T]) -> Result<(), WaterError> {
+        self.0.elevations(points, time, out)
+    }
+    fn elevation_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.0.elevation_lanes(x, z, time, out)
+    }
+    fn elevation_bounds(&self) -> Option<(T, T)> {
+        self.0.elevation_bounds()
+    }
+    fn pressure_head_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+    ) -> Result<(), WaterError> {
+        self.0.pressure_head_lanes(x, y, z, time, heads)
+    }
+    fn pressure_heads(&self, points: &[Point3<T>], time: T, heads: &mut [T]) -> Result<(), WaterError> {
+        self.0.pressure_heads(points, time, heads)
+    }
+    fn velocity(&self, point: &Point3<T>, time: T) -> Vector3<T> {
+        self.0.velocity(point, time)
+    }
+    fn velocity_at(&self, point: &Point3<T>, height: T, time: T) -> Vector3<T> {
+        self.0.velocity_at(point, height, time)
+    }
+    fn velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        heights: &[T; QUERY_LANES],
+        time: T,
+        out: &mut [Vector3<T>; QUERY_LANES],
+    ) {
+        self.0.velocity_lanes(x, y, z, heights, time, out)
+    }
+    fn uniform_velocity(&self) -> Option<Vector3<T>> {
+        self.0.uniform_velocity()
+    }
+}
+
+/// Deep-water waves summed at the vertices answer the heads and velocities in one sum; the
+/// step's forces are the same bits as with the velocities asked apart at the wet triangles'
+/// vertices, every force on, in f64 and f32, over poses from dry to deep and fast motions.
+#[test]
+fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
+    fn check<T: Real>() -> usize {
+        let hull: OwnedHull<T> = shapes::wigley(T::lit(5.0), T::lit(1.4), T::lit(0.4), T::lit(0.5), 20, 8).unwrap();
+        let view = hull.as_hull();
+        let sea = SeaState::jonswap(0.8, 4.5, 3.3)
+            .with_spreading(6.0)
+            .with_seed(3)
+            .airy::<T>(16)
+            .unwrap()
+            .with_sampling(hull_core::water::WaveSampling::Direct)
+            .unwrap();
+        let apart = HeadsApart(sea.clone());
+        let params = HydrodynamicParams::<T>::default();
+        let (mut a, mut b) = (Scratch::new(&view), Scratch::new(&view));
+        let mut rng = Rng(41);
+        let mut wet_and_dry = 0;
+        for step in 0..60 {
+            let pose = BodyPose::new(
+                Isometry3::new(
+                    Vector3::new(
+                        T::lit(rng.range(-5.0, 5.0)),
+                        T::lit(rng.range(-1.2, 0.9)),
+                        T::lit(rng.range(-5.0, 5.0)),
+                    ),
+                    Vector3::new(
+                        T::lit(rng.range(-0.6, 0.6)),
+                        T::lit(rng.range(-3.0, 3.0)),
+                        T::lit(rng.range(-0.3, 0.3)),
+                    ),
+                ),
+                view.properties().centroid,
+            );
+            let motion = BodyMotion {
+                linear_velocity: Vector3::new(
+                    T::lit(rng.range(-8.0, 8.0)),
+                    T::lit(rng.range(-2.0, 2.0)),
+                    T::lit(rng.range(-2.0, 2.0)),
+                ),
+                angular_velocity: Vector3::new(
+                    T::lit(rng.range(-6.0, 6.0)),
+                    T::lit(rng.range(-6.0, 6.0)),
+                    T::lit(rng.range(-6.0, 6.0)),
+                ),
+                mass: T::lit(1200.0),
+            };
+            let time = T::lit(0.1 * step as f64);
+            let run = |w: &dyn WaterSurface<T>, s: &mut Scratch<T>| {
+                s.compute(
+                    &view,
+                    &StepInput::new(pose, w).time(time).dt(T::lit(1.0 / 30.0)).motion(motion).params(params),
+                )
+            };
+            // Each scratch keeps its own slamming history, stepped alike.
+            let fused = run(&sea, &mut a).unwrap();
+            let separate = run(&apart, &mut b).unwrap();
+            assert_eq!(bits(&fused), bits(&separate), "step {step}");
+            let area = view.properties().area;
+            wet_and_dry +=
+                usize::from(fused.wetted_area > T::lit(0.05) * area && fused.wetted_area < T::lit(0.95) * area);
+        }
+        wet_and_dry
+    }
+    fn bits<T: Real>(w: &WaterForces<T>) -> Vec<u64> {
+        let mut v: Vec<T> = w.force.iter().chain(w.torque.iter()).copied().collect();
+        for (_, kind) in w.breakdown.iter() {
+            v.extend(kind.force.iter().chain(kind.torque.iter()));
+        }
+        v.extend([w.wetted_area, w.waterline_length]);
+        v.iter().map(|c| c.to_f64().to_bits()).collect()
+    }
+    // Not vacuous: most poses are partly under water, where both paths have work to do.
+    assert!(check::<f64>() >= 30);
+    assert!(check::<f32>() >= 30);
 }

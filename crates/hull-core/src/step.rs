@@ -190,11 +190,14 @@ pub struct StepBuffers<'a, T: nalgebra::Scalar> {
     pub heights: &'a mut [T],
     /// World positions of the vertices, m: one per vertex when a hydrodynamic term reads
     /// the water's velocity and that velocity is not uniform, written at the vertices whose
-    /// velocity the step asks the water for apart from their pressure heads (all of them
-    /// for waves summed at each vertex; only the last few for waves on a grid).
+    /// velocity the step asks the water for apart from their pressure heads (only the last
+    /// few for waves on a grid and deep-water waves with the linear pressure, which answer
+    /// both in one query; all of them otherwise).
     pub points_ws: &'a mut [Point3<T>],
     /// The water's velocity at the vertices of the triangles that touch the water, m/s
-    /// ([`WaterSurface::velocity_at`]; NaN at the others). One per vertex under the same
+    /// ([`WaterSurface::velocity_at`]). At the others NaN, or the velocity there too where
+    /// the water answers heads and velocities in one query
+    /// ([`WaterSurface::pressure_head_and_velocity_lanes`]). One per vertex under the same
     /// condition as `points_ws`.
     pub water_velocities: &'a mut [Vector3<T>],
     /// Slamming history: each hull triangle's swept-volume rate at the previous step (m³/s),

@@ -396,6 +396,61 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         }
         Ok(())
     }
+
+    /// In deep water with the linear pressure, both from one phase, one sine and cosine and
+    /// one exponential per component and point: the head's deficit `1 − e^{kζ}` and the
+    /// velocity's `aω e^{kζ}` share `e^{kζ}` (both at `ζ = min(h, 0)`), which makes a velocity
+    /// at every vertex cheaper than a second sum over the components at the vertices of the
+    /// wet triangles. The same bits as [`WaterSurface::pressure_head_lanes`] and
+    /// [`WaterSurface::velocity_lanes`] apart. Over finite depth, or with the
+    /// surface-following pressure (no sum to share), the default.
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        if self.depth.is_some() || self.pressure == WavePressure::SurfaceFollowing {
+            self.pressure_head_lanes(x, y, z, time, heads)?;
+            return Ok(false);
+        }
+        let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| heads[l] < T::zero() && heads[l].is_finite());
+        // Deep water: the stretched depth of a wet point is its height, and 0 at and above the
+        // surface, for the head and the velocity alike.
+        let zeta: [T; QUERY_LANES] = core::array::from_fn(|l| if wet[l] { heads[l] } else { T::zero() });
+        let any_wet = wet.iter().any(|&w| w);
+        let (mut correction, mut u) = ([T::zero(); QUERY_LANES], [[T::zero(); QUERY_LANES]; 3]);
+        for c in self.components.as_ref() {
+            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+            let (sin, cos) = trig::sin_cos_lanes(&theta);
+            let aw = c.amplitude * c.angular_frequency;
+            // `e^{k·0}` is 1 exactly: a group above the surface needs no exponential.
+            let mut decay = [T::one(); QUERY_LANES];
+            if any_wet {
+                for l in 0..QUERY_LANES {
+                    decay[l] = trig::exp_nonpositive_unchecked(c.wavenumber * zeta[l]);
+                }
+            }
+            for l in 0..QUERY_LANES {
+                correction[l] += c.amplitude * cos[l] * (T::one() - decay[l]);
+                let speed = aw * decay[l];
+                let horizontal = speed * cos[l];
+                u[0][l] += horizontal * c.direction.x;
+                u[1][l] += speed * sin[l];
+                u[2][l] += horizontal * c.direction.y;
+            }
+        }
+        for l in 0..QUERY_LANES {
+            velocities[l] = Vector3::new(u[0][l], u[1][l], u[2][l]);
+            if wet[l] {
+                heads[l] = (heads[l] + correction[l]).min(T::zero());
+            }
+        }
+        Ok(true)
+    }
 }
 
 /// The Wheeler-stretched depth `ζ ∈ [−D, 0]` of a point `height` (m) above a surface `eta`

@@ -112,10 +112,12 @@ pub trait WaterSurface<T: Real> {
     /// `Ok(true)` `velocities[l]` the velocity (m/s, world frame) that
     /// [`WaterSurface::velocity_lanes`] gives with the heights `heads` held on entry, at every
     /// lane, above the surface too. On `Ok(false)` the velocities are left alone and the step
-    /// asks `velocity_lanes` for the vertices of the wet triangles only. The default is that:
-    /// for waves summed at each point, a velocity at every vertex costs more than the scan
-    /// for the wet triangles saves. Waves sampled on a grid answer both from one read of
-    /// their cell, which is what makes their step cheap.
+    /// asks `velocity_lanes` for the vertices of the wet triangles only. The default is that.
+    /// Waves sampled on a grid answer both from one read of their cell, which is what makes
+    /// their step cheap; deep-water Airy waves summed at the points answer both from one sum
+    /// over their components, each component's phase and decay serving the head and the
+    /// velocity. For those a velocity at every vertex costs less than a second sum at the
+    /// vertices of the wet triangles.
     ///
     /// A surface that wraps another may forward it only if it forwards both
     /// `pressure_head_lanes` and `velocity_lanes` unchanged.
