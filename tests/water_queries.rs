@@ -424,7 +424,8 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for HeadsApart<W> {
 
 /// Deep-water waves summed at the vertices answer the heads and velocities in one sum; the
 /// step's forces are the same bits as with the velocities asked apart at the wet triangles'
-/// vertices, every force on, in f64 and f32, over poses from dry to deep and fast motions.
+/// vertices, every force on, in f64 and f32, over poses from dry to deep and fast motions;
+/// also under a current's wrapper.
 #[test]
 fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
     fn check<T: Real>() -> usize {
@@ -437,9 +438,11 @@ fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
             .unwrap()
             .with_sampling(hull_core::water::WaveSampling::Direct)
             .unwrap();
-        let apart = HeadsApart(sea.clone());
+        let current = WithCurrent::new(sea.clone(), Vector3::new(T::lit(0.8), T::zero(), T::lit(-0.5)));
+        let (apart, current_apart) = (HeadsApart(sea.clone()), HeadsApart(current.clone()));
         let params = HydrodynamicParams::<T>::default();
         let (mut a, mut b) = (Scratch::new(&view), Scratch::new(&view));
+        let (mut c, mut d) = (Scratch::new(&view), Scratch::new(&view));
         let mut rng = Rng(41);
         let mut wet_and_dry = 0;
         for step in 0..60 {
@@ -482,6 +485,12 @@ fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
             let fused = run(&sea, &mut a).unwrap();
             let separate = run(&apart, &mut b).unwrap();
             assert_eq!(bits(&fused), bits(&separate), "step {step}");
+            // The current's wrapper forwards the one sum and adds its current to it.
+            let with_current = run(&current, &mut c).unwrap();
+            assert_eq!(bits(&with_current), bits(&run(&current_apart, &mut d).unwrap()), "current, step {step}");
+            if fused.wetted_area > T::zero() {
+                assert_ne!(bits(&with_current), bits(&fused), "the current changes the drag, step {step}");
+            }
             let area = view.properties().area;
             wet_and_dry +=
                 usize::from(fused.wetted_area > T::lit(0.05) * area && fused.wetted_area < T::lit(0.95) * area);

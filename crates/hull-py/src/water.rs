@@ -145,6 +145,25 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
             *u += self.current;
         }
     }
+    /// Forwarded so that the waves answering both in one query (deep-water Airy) do, with
+    /// the current added as `velocity_lanes` adds it.
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let answered = self.inner().pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)?;
+        if answered {
+            for u in velocities.iter_mut() {
+                *u += self.current;
+            }
+        }
+        Ok(answered)
+    }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.inner().uniform_velocity().map(|u| u + self.current)
     }

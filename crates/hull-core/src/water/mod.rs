@@ -120,7 +120,8 @@ pub trait WaterSurface<T: Real> {
     /// vertices of the wet triangles.
     ///
     /// A surface that wraps another may forward it only if it forwards both
-    /// `pressure_head_lanes` and `velocity_lanes` unchanged.
+    /// `pressure_head_lanes` and `velocity_lanes`, changing the velocities the same way (as
+    /// [`WithCurrent`] adds its current to both).
     #[inline]
     fn pressure_head_and_velocity_lanes(
         &self,
@@ -424,6 +425,26 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
         for u in out.iter_mut() {
             *u += self.current;
         }
+    }
+    /// The wrapped surface's answer, with the current added to the velocities it gives (as
+    /// [`WithCurrent::velocity_lanes`] adds it).
+    #[inline]
+    fn pressure_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let answered = self.water.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)?;
+        if answered {
+            for u in velocities.iter_mut() {
+                *u += self.current;
+            }
+        }
+        Ok(answered)
     }
     #[inline]
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
