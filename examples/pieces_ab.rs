@@ -127,7 +127,7 @@ fn boat_seas() {
     let (mut a, mut b) = (Scratch::new(&view), Scratch::new(&view));
     let mut instant = 0u32;
     rounds(
-        &format!("envs' boat, every force: flat / sea 16 summed at the vertices, {n}"),
+        &format!("envs' boat, every force: flat / waves 16 summed at the vertices, {n}"),
         n,
         512,
         &mut [

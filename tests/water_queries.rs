@@ -509,3 +509,54 @@ fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
     assert!(check::<f64>() >= 30);
     assert!(check::<f32>() >= 30);
 }
+
+/// `elevation_head_and_velocity_lanes` against `elevation_lanes`, the heights and
+/// `pressure_head_and_velocity_lanes` (and, where those decline, `pressure_head_lanes`) to
+/// the bit: deep water with fewer components than the query keeps the sines of and with more,
+/// finite depth, the surface-following pressure, and a current's wrapper, in f64 and f32.
+#[test]
+fn the_whole_vertex_query_gives_the_queries_apart_bits() {
+    fn check<T: Real>() {
+        let sea = |n: usize| SeaState::jonswap(1.5, 6.0, 3.3).with_spreading(4.0).with_seed(n as u64);
+        let deep_few = sea(8).airy::<T>(8).unwrap();
+        let deep_many = sea(48).airy::<T>(48).unwrap();
+        let finite = sea(16).with_depth(6.0).airy::<T>(16).unwrap();
+        let surface = deep_few.clone().with_pressure(hull_core::water::WavePressure::SurfaceFollowing);
+        let current = WithCurrent::new(deep_many.clone(), Vector3::new(T::lit(0.4), T::zero(), T::lit(0.9)));
+        let waters: [(&str, &dyn WaterSurface<T>, bool); 5] = [
+            ("deep, 8", &deep_few, true),
+            ("deep, 48", &deep_many, true),
+            ("finite", &finite, false),
+            ("surface-following", &surface, false),
+            ("current", &current, true),
+        ];
+        let mut rng = Rng(77);
+        for round in 0..100 {
+            let t = T::lit(rng.range(0.0, 60.0));
+            let level = T::lit(rng.range(-1.0, 1.0));
+            let rise: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-3.0, 2.5)));
+            let x: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-50.0, 50.0)));
+            let z: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-50.0, 50.0)));
+            let y: [T; QUERY_LANES] = core::array::from_fn(|l| level + rise[l]);
+            for &(name, water, answers) in &waters {
+                let mut eta_apart = [T::zero(); QUERY_LANES];
+                water.elevation_lanes(&x, &z, t, &mut eta_apart).unwrap();
+                let mut heads_apart: [T; QUERY_LANES] = core::array::from_fn(|l| (level - eta_apart[l]) + rise[l]);
+                let mut u_apart = [Vector3::repeat(T::lit(3.0)); QUERY_LANES];
+                let answered_apart =
+                    water.pressure_head_and_velocity_lanes(&x, &y, &z, t, &mut heads_apart, &mut u_apart).unwrap();
+                let (mut eta, mut heads, mut u) =
+                    ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [Vector3::repeat(T::lit(3.0)); QUERY_LANES]);
+                let answered = water
+                    .elevation_head_and_velocity_lanes(&x, &y, &z, t, level, &rise, &mut eta, &mut heads, &mut u)
+                    .unwrap();
+                assert_eq!((answered, answered_apart), (answers, answers), "{name}, round {round}");
+                assert_eq!(eta, eta_apart, "{name} elevations, round {round}");
+                assert_eq!(heads, heads_apart, "{name} heads, round {round}");
+                assert_eq!(u, u_apart, "{name} velocities, round {round}");
+            }
+        }
+    }
+    check::<f64>();
+    check::<f32>();
+}

@@ -88,7 +88,11 @@ impl Real for f32 {
 
     #[inline(always)]
     fn pow2i(n: Self) -> Self {
-        f32::from_bits(((n as i32 + 127) as u32) << 23)
+        // `n + 1.5 · 2²³` holds `n` in its low mantissa bits: integer arithmetic on the bits
+        // alone, which stays vector code (a float-to-integer `as` saturates, and did not).
+        const SHIFT: f32 = 12_582_912.0;
+        let n = (n + SHIFT).to_bits().wrapping_sub(SHIFT.to_bits());
+        f32::from_bits(n.wrapping_add(127) << 23)
     }
 }
 
@@ -124,7 +128,10 @@ impl Real for f64 {
 
     #[inline(always)]
     fn pow2i(n: Self) -> Self {
-        f64::from_bits(((n as i64 + 1023) as u64) << 52)
+        // As f32's: `n` from the low mantissa bits of `n + 1.5 · 2⁵²`.
+        const SHIFT: f64 = 6_755_399_441_055_744.0;
+        let n = (n + SHIFT).to_bits().wrapping_sub(SHIFT.to_bits());
+        f64::from_bits(n.wrapping_add(1023) << 52)
     }
 }
 

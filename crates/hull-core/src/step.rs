@@ -733,25 +733,27 @@ impl<'a, T: Real> BodyFrame<'a, T> {
             for l in 0..LANES {
                 (world_x[l], world_y[l], world_z[l]) = (com_ws.x + x[l], com_ws.y + y[l], com_ws.z + z[l]);
             }
-            water.elevation_lanes(&world_x, &world_z, time, h)?;
-            for l in 0..LANES {
-                highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
-                h[l] = (com_ws.y - h[l]) + y[l];
-            }
-            // Heights to pressure heads (waves with linear pressure; nothing by default).
-            // A non-finite elevation gives a non-finite head. With the water's velocity
-            // per vertex, the velocities too where the water gives them in the same query;
+            // The elevations, then the heights above the surface turned into pressure heads
+            // (waves with linear pressure; nothing by default). A non-finite elevation gives
+            // a non-finite head. With the water's velocity per vertex, the velocities too
+            // where the water gives them in the same query (and the elevations from it);
             // else the heights above the surface, kept for the velocity pass.
             if let Some(above) = above.as_deref_mut().filter(|_| VELOCITY) {
-                let (height, mut u) = (*h, [Vector3::zeros(); LANES]);
+                let (mut eta, mut u) = ([T::zero(); LANES], [Vector3::zeros(); LANES]);
+                let answered = water.elevation_head_and_velocity_lanes(
+                    &world_x, &world_y, &world_z, time, com_ws.y, &y, &mut eta, h, &mut u,
+                )?;
+                for l in 0..LANES {
+                    highest_seen[l] = if eta[l] > highest_seen[l] { eta[l] } else { highest_seen[l] };
+                }
                 let above = &mut above[c * LANES..(c + 1) * LANES];
-                if water.pressure_head_and_velocity_lanes(&world_x, &world_y, &world_z, time, h, &mut u)? {
+                if answered {
                     if let Some(l) = to_body_lanes(r, &u, above) {
                         return Err(StepError::NonFiniteWaterVelocity { vertex: c * LANES + l });
                     }
                 } else {
-                    for (a, h) in above.iter_mut().zip(height) {
-                        *a = Vector3::new(h, nan, nan);
+                    for (l, a) in above.iter_mut().enumerate() {
+                        *a = Vector3::new((com_ws.y - eta[l]) + y[l], nan, nan);
                     }
                     pending += LANES;
                     // Only the pending vertices' world points are read (by the velocity pass).
@@ -760,6 +762,11 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                     }
                 }
             } else {
+                water.elevation_lanes(&world_x, &world_z, time, h)?;
+                for l in 0..LANES {
+                    highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
+                    h[l] = (com_ws.y - h[l]) + y[l];
+                }
                 water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
             }
             finite &= h.iter().all(|h| h.is_finite());

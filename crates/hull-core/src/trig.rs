@@ -178,6 +178,14 @@ mod tests {
     }
 
     #[test]
+    fn pow2i_gives_the_powers_of_two_exactly() {
+        for n in -120..=120 {
+            assert_eq!(f32::pow2i(n as f32).to_bits(), 2f32.powi(n).to_bits(), "f32, {n}");
+            assert_eq!(f64::pow2i(n as f64).to_bits(), 2f64.powi(n).to_bits(), "f64, {n}");
+        }
+    }
+
+    #[test]
     fn exp_agrees_with_libm_below_zero() {
         let mut worst: f64 = 0.0;
         for i in 0..=200_000 {

@@ -164,6 +164,28 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
         }
         Ok(answered)
     }
+    /// Forwarded as `pressure_head_and_velocity_lanes` is.
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let answered =
+            self.inner().elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)?;
+        if answered {
+            for u in velocities.iter_mut() {
+                *u += self.current;
+            }
+        }
+        Ok(answered)
+    }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.inner().uniform_velocity().map(|u| u + self.current)
     }

@@ -413,19 +413,97 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         heads: &mut [T; QUERY_LANES],
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
-        if self.depth.is_some() || self.pressure == WavePressure::SurfaceFollowing {
+        if !self.sums_heads_with_velocities() {
             self.pressure_head_lanes(x, y, z, time, heads)?;
             return Ok(false);
         }
+        self.heads_and_velocities(x, z, time, &[], heads, velocities);
+        Ok(true)
+    }
+
+    /// In deep water with the linear pressure, the elevation too from the same sum: each
+    /// component's phase, sine and cosine, computed once for the elevation, serve the head
+    /// and the velocity after it (for the first [`CACHED_COMPONENTS`]; any beyond are
+    /// computed again). The same bits as the calls apart.
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        if !self.sums_heads_with_velocities() {
+            self.elevation_lanes(x, z, time, eta)?;
+            for l in 0..QUERY_LANES {
+                heads[l] = (level - eta[l]) + rise[l];
+            }
+            return self.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities);
+        }
+        let components = self.components.as_ref();
+        let mut cached = [[[T::zero(); QUERY_LANES]; 2]; CACHED_COMPONENTS];
+        *eta = [self.mean_level; QUERY_LANES];
+        for (c, slot) in components.iter().zip((0..CACHED_COMPONENTS).map(Some).chain(core::iter::repeat(None))) {
+            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+            let (sin, cos) = trig::sin_cos_lanes(&theta);
+            for l in 0..QUERY_LANES {
+                eta[l] += c.amplitude * cos[l];
+            }
+            if let Some(k) = slot {
+                cached[k] = [sin, cos];
+            }
+        }
+        for l in 0..QUERY_LANES {
+            heads[l] = (level - eta[l]) + rise[l];
+        }
+        let cached = &cached[..components.len().min(CACHED_COMPONENTS)];
+        self.heads_and_velocities(x, z, time, cached, heads, velocities);
+        Ok(true)
+    }
+}
+
+/// Components whose sines and cosines [`AiryWaves`]' one-sum query keeps between the
+/// elevation and the head (a JONSWAP sea of the default 32 in all).
+const CACHED_COMPONENTS: usize = 32;
+
+impl<T: Real, S: AsRef<[WaveComponent<T>]>> AiryWaves<T, S> {
+    /// Whether the head and the velocity come from one sum: deep water, linear pressure.
+    fn sums_heads_with_velocities(&self) -> bool {
+        self.depth.is_none() && self.pressure == WavePressure::Linear
+    }
+
+    /// The deep-water head and velocity sums at eight points, heights above the surface in
+    /// `heads` on entry: `cached[k]` the first components' `[sin θ, cos θ]` at the points
+    /// (computed here for the rest).
+    #[inline(always)]
+    fn heads_and_velocities(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        cached: &[[[T; QUERY_LANES]; 2]],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) {
         let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| heads[l] < T::zero() && heads[l].is_finite());
         // Deep water: the stretched depth of a wet point is its height, and 0 at and above the
         // surface, for the head and the velocity alike.
         let zeta: [T; QUERY_LANES] = core::array::from_fn(|l| if wet[l] { heads[l] } else { T::zero() });
         let any_wet = wet.iter().any(|&w| w);
         let (mut correction, mut u) = ([T::zero(); QUERY_LANES], [[T::zero(); QUERY_LANES]; 3]);
-        for c in self.components.as_ref() {
-            let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
-            let (sin, cos) = trig::sin_cos_lanes(&theta);
+        for (k, c) in self.components.as_ref().iter().enumerate() {
+            let [sin, cos] = match cached.get(k) {
+                Some(&pair) => pair,
+                None => {
+                    let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
+                    let (sin, cos) = trig::sin_cos_lanes(&theta);
+                    [sin, cos]
+                }
+            };
             let aw = c.amplitude * c.angular_frequency;
             // `e^{k·0}` is 1 exactly: a group above the surface needs no exponential.
             let mut decay = [T::one(); QUERY_LANES];
@@ -449,7 +527,6 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
                 heads[l] = (heads[l] + correction[l]).min(T::zero());
             }
         }
-        Ok(true)
     }
 }
 

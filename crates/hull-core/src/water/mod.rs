@@ -137,6 +137,39 @@ pub trait WaterSurface<T: Real> {
         Ok(false)
     }
 
+    /// The step's whole query at eight vertices: the elevations, the pressure heads and,
+    /// where the surface answers them together, the velocities. The world `y[l]` is
+    /// `level + rise[l]` (the centre of mass's height and the vertex's rise above it, as the
+    /// step holds them). On return `eta` holds [`WaterSurface::elevation_lanes`]'s
+    /// elevations, `heads` the heights above the surface `(level − η) + rise` turned into
+    /// heads by [`WaterSurface::pressure_head_and_velocity_lanes`], and `velocities` and the
+    /// result are as there.
+    ///
+    /// The default is those two calls with the heights between them; an override must give
+    /// the same bits. Deep-water Airy waves override it so that each component's phase, sine
+    /// and cosine serve the elevation, the head and the velocity alike. A surface that wraps
+    /// another may forward it under the same condition as `pressure_head_and_velocity_lanes`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        self.elevation_lanes(x, z, time, eta)?;
+        for l in 0..QUERY_LANES {
+            heads[l] = (level - eta[l]) + rise[l];
+        }
+        self.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
+    }
+
     /// [`WaterSurface::pressure_head_lanes`] for a slice of world points (the step's last
     /// few vertices): `heads[i]` holds `yᵢ − η` on entry. The default loops over the lanes
     /// method eight at a time, padding with points above the surface.
@@ -297,6 +330,21 @@ impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
         (**self).pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
     }
     #[inline]
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        (**self).elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)
+    }
+    #[inline]
     fn sample_grid<'d>(
         &self,
         region: &SampleRegion<T>,
@@ -439,6 +487,29 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
         let answered = self.water.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)?;
+        if answered {
+            for u in velocities.iter_mut() {
+                *u += self.current;
+            }
+        }
+        Ok(answered)
+    }
+    /// The wrapped surface's answer, with the current added to the velocities it gives.
+    #[inline]
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let answered =
+            self.water.elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)?;
         if answered {
             for u in velocities.iter_mut() {
                 *u += self.current;
