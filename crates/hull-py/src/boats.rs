@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::RigidBodyHandle;
 
-use crate::arrays::{floats, non_negative, non_negative_or, time_step_f32, vec3_f32};
+use crate::arrays::{floats, non_negative, non_negative_or, time_step_f32, vec3_f32, within_f32};
 use crate::errors::{argument, water as water_err};
 use crate::hull::{PyHull, cores};
 use crate::water::{AnyWater, FlatWater, Water, WaterKind, water_of};
@@ -185,8 +185,10 @@ impl BoatBatch {
             return Err(argument(format!("n: expected at least one boat and at most {MAX_BOATS}, got {n}")));
         }
         let dt = time_step_f32(dt)?;
-        if !(gravity.is_finite() && gravity >= 0.0) {
-            return Err(argument(format!("gravity: expected g ≥ 0 (m/s², acting along -Y), got {gravity}")));
+        if !(gravity.is_finite() && gravity >= 0.0 && within_f32(gravity)) {
+            return Err(argument(format!(
+                "gravity: expected g ≥ 0 (m/s², acting along -Y) within f32's range (below 3.4e38), got {gravity}"
+            )));
         }
         let spec = BodySpec::new(
             &hull,

@@ -79,3 +79,7 @@ def test_world_refuses_what_f32_cannot_hold(box_hull: hull.Hull) -> None:
     assert all(abs(x) < 1e3 for x in body.position)
     with pytest.raises(hull.ArgumentError, match=r"^dt: expected a positive time step \(s\) that is normal in f32"):
         hull.BoatBatch(box_hull, 500.0, 2, dt=1e-50)
+    # Its scalar gravity too: 1e39 would be an infinite gravity in every boat's world.
+    with pytest.raises(hull.ArgumentError, match=r"^gravity: expected g ≥ 0 .* within f32's range"):
+        hull.BoatBatch(box_hull, 500.0, 2, gravity=1e39)
+    assert len(hull.BoatBatch(box_hull, 500.0, 2, gravity=3.0e38)) == 2

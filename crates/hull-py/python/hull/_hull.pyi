@@ -677,9 +677,9 @@ class BoatBatch:
 
     The body arguments are ``World.add_body``'s. ``thrusters``: ``(position, direction,
     max_force)`` each (body frame, m; N); ``rudders``: ``(position, area)`` each (m, m²;
-    aspect ratio 1.5, stall at 0.35 rad). ``gravity`` (m/s², along -Y) and ``water`` (every
-    boat's, until ``reset`` gives another) as for ``World``; ``threads`` defaults to the
-    cores. Boats start at rest at the origin, upright."""
+    aspect ratio 1.5, stall at 0.35 rad). ``gravity`` (m/s², along -Y; below 3.4e38, as f32
+    holds it) and ``water`` (every boat's, until ``reset`` gives another) as for ``World``;
+    ``threads`` defaults to the cores. Boats start at rest at the origin, upright."""
 
     def __new__(
         cls,
