@@ -423,7 +423,7 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
 
     /// In deep water with the linear pressure, the elevation too from the same sum: each
     /// component's phase, sine and cosine, computed once for the elevation, serve the head
-    /// and the velocity after it (for the first [`CACHED_COMPONENTS`]; any beyond are
+    /// and the velocity after it (for the first 32 components; any beyond are
     /// computed again). The same bits as the calls apart.
     fn elevation_head_and_velocity_lanes(
         &self,
