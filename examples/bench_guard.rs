@@ -156,18 +156,13 @@ fn main() {
     // The envs' boat for `boat_sea`.
     let wigley = mode.starts_with("wigley_");
     let boat = mode == "boat_sea";
-    let hull = match (wigley, boat) {
-        (true, _) => wigley_hull::<f32>(),
-        (_, true) => boat_hull::<f32>(),
-        _ => icosphere::<f32>(subdivisions),
+    let (hull, pose) = match (wigley, boat) {
+        (true, _) => (wigley_hull::<f32>(), wigley_heeled::<f32>()),
+        (_, true) => (boat_hull::<f32>(), boat_pose::<f32>()),
+        _ => (icosphere::<f32>(subdivisions), heeled_pose::<f32>()),
     };
     let view = hull.as_hull();
     let mut scratch = Scratch::new(&view);
-    let pose = match (wigley, boat) {
-        (true, _) => wigley_heeled::<f32>(),
-        (_, true) => boat_pose::<f32>(),
-        _ => heeled_pose::<f32>(),
-    };
     let water = FlatWater::new(0.0f32);
     let fluid = Fluid::<f32>::sea_water();
     // The benches' grid: 65 × 65 at 0.1 m around the body, filled from 8 Airy components.

@@ -8,7 +8,7 @@
 //! ratios to the step without pieces. The last workload is issue 17's: every force in the
 //! benches' 32-component sea against flat water, then the envs' 998-triangle boat in its
 //! 16-component sea, summed at the vertices. An argument runs only the workloads whose name
-//! contains it (`-- sea`).
+//! contains it (`-- sea`, `-- envs`).
 
 use hull_core::water::{FlatWater, WaterSurface};
 use hull_core::{BodyPose, HydrodynamicParams, OwnedHull, Scratch, StepInput};

@@ -41,7 +41,7 @@ use crate::pass::{self, HeightFloor, HeightSource};
 #[cfg(feature = "alloc")]
 use crate::pieces::{PieceBlock, PieceBuffers, PieceCounts, Submerged};
 use crate::pieces::{PieceFrame, PieceSink};
-use crate::water::{QUERY_LANES, SampleRegion, WaterSurface};
+use crate::water::{QUERY_LANES, SampleRegion, WaterSurface, heights_above_surface};
 
 // The vertices' lanes are the water query's.
 const _: () = assert!(LANES == QUERY_LANES);
@@ -752,8 +752,8 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                         return Err(StepError::NonFiniteWaterVelocity { vertex: c * LANES + l });
                     }
                 } else {
-                    for (l, a) in above.iter_mut().enumerate() {
-                        *a = Vector3::new((com_ws.y - eta[l]) + y[l], nan, nan);
+                    for (a, h) in above.iter_mut().zip(heights_above_surface(com_ws.y, &y, &eta)) {
+                        *a = Vector3::new(h, nan, nan);
                     }
                     pending += LANES;
                     // Only the pending vertices' world points are read (by the velocity pass).
@@ -765,8 +765,8 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                 water.elevation_lanes(&world_x, &world_z, time, h)?;
                 for l in 0..LANES {
                     highest_seen[l] = if h[l] > highest_seen[l] { h[l] } else { highest_seen[l] };
-                    h[l] = (com_ws.y - h[l]) + y[l];
                 }
+                *h = heights_above_surface(com_ws.y, &y, h);
                 water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
             }
             finite &= h.iter().all(|h| h.is_finite());

@@ -6,6 +6,7 @@ use hull_core::water::Spectrum;
 use hull_core::water::{
     AiryWaves as CoreAiry, EdgePolicy, FlatWater as CoreFlat, GerstnerWaves as CoreGerstner, HeightField as CoreGrid,
     QUERY_LANES, SampleRegion, SampledWaves, SeaState, WaterSurface, WaveComponent, WavePressure, WaveSampling,
+    WithCurrent,
 };
 use hull_core::{Real, WaterError};
 use numpy::{PyArrayDyn, PyArrayMethods, ToPyArray};
@@ -146,7 +147,7 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
         }
     }
     /// Forwarded so that the waves answering both in one query (deep-water Airy) do, with
-    /// the current added as `velocity_lanes` adds it.
+    /// the current added by hull-core's `WithCurrent`, as `velocity_lanes` adds it.
     fn pressure_head_and_velocity_lanes(
         &self,
         x: &[T; QUERY_LANES],
@@ -156,13 +157,7 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
         heads: &mut [T; QUERY_LANES],
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
-        let answered = self.inner().pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)?;
-        if answered {
-            for u in velocities.iter_mut() {
-                *u += self.current;
-            }
-        }
-        Ok(answered)
+        WithCurrent::new(self.inner(), self.current).pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
     }
     /// Forwarded as `pressure_head_and_velocity_lanes` is.
     fn elevation_head_and_velocity_lanes(
@@ -177,14 +172,8 @@ impl<T: Real> WaterSurface<T> for AnyWater<T> {
         heads: &mut [T; QUERY_LANES],
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
-        let answered =
-            self.inner().elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)?;
-        if answered {
-            for u in velocities.iter_mut() {
-                *u += self.current;
-            }
-        }
-        Ok(answered)
+        WithCurrent::new(self.inner(), self.current)
+            .elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)
     }
     fn uniform_velocity(&self) -> Option<Vector3<T>> {
         self.inner().uniform_velocity().map(|u| u + self.current)

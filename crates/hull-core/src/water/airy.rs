@@ -16,7 +16,9 @@
 use nalgebra::{Point3, Vector2, Vector3};
 
 use super::sampled::{AiryGrid, SampleRegion, SampledWaves, WaveSampling, sample_airy};
-use super::{QUERY_LANES, WaterSurface, WavePressure, require};
+use super::{
+    QUERY_LANES, WaterSurface, WavePressure, elevation_head_and_velocity_apart, heights_above_surface, require,
+};
 use crate::error::WaterError;
 use crate::{Real, trig};
 
@@ -438,28 +440,22 @@ impl<T: Real, S: AsRef<[WaveComponent<T>]>> WaterSurface<T> for AiryWaves<T, S> 
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
         if !self.sums_heads_with_velocities() {
-            self.elevation_lanes(x, z, time, eta)?;
-            for l in 0..QUERY_LANES {
-                heads[l] = (level - eta[l]) + rise[l];
-            }
-            return self.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities);
+            return elevation_head_and_velocity_apart(self, x, y, z, time, level, rise, eta, heads, velocities);
         }
         let components = self.components.as_ref();
         let mut cached = [[[T::zero(); QUERY_LANES]; 2]; CACHED_COMPONENTS];
         *eta = [self.mean_level; QUERY_LANES];
-        for (c, slot) in components.iter().zip((0..CACHED_COMPONENTS).map(Some).chain(core::iter::repeat(None))) {
+        for (k, c) in components.iter().enumerate() {
             let theta: [T; QUERY_LANES] = core::array::from_fn(|l| c.phase_at(x[l], z[l], time));
             let (sin, cos) = trig::sin_cos_lanes(&theta);
             for l in 0..QUERY_LANES {
                 eta[l] += c.amplitude * cos[l];
             }
-            if let Some(k) = slot {
+            if k < CACHED_COMPONENTS {
                 cached[k] = [sin, cos];
             }
         }
-        for l in 0..QUERY_LANES {
-            heads[l] = (level - eta[l]) + rise[l];
-        }
+        *heads = heights_above_surface(level, rise, eta);
         let cached = &cached[..components.len().min(CACHED_COMPONENTS)];
         self.heads_and_velocities(x, z, time, cached, heads, velocities);
         Ok(true)

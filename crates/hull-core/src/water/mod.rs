@@ -163,11 +163,7 @@ pub trait WaterSurface<T: Real> {
         heads: &mut [T; QUERY_LANES],
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) -> Result<bool, WaterError> {
-        self.elevation_lanes(x, z, time, eta)?;
-        for l in 0..QUERY_LANES {
-            heads[l] = (level - eta[l]) + rise[l];
-        }
-        self.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
+        elevation_head_and_velocity_apart(self, x, y, z, time, level, rise, eta, heads, velocities)
     }
 
     /// [`WaterSurface::pressure_head_lanes`] for a slice of world points (the step's last
@@ -280,6 +276,39 @@ pub trait WaterSurface<T: Real> {
 pub(crate) fn widen_for_rounding<T: Real>(lo: T, hi: T, scale: T, count: usize) -> (T, T) {
     let slack = scale * T::default_epsilon() * T::lit(4.0 * (count as f64 + 1.0));
     (lo - slack, hi + slack)
+}
+
+/// The heights above the surface `(level − η) + rise` of points at `y = level + rise`, in
+/// the order the step rounds them (the centre of mass's height less the elevation, then the
+/// vertex's rise).
+#[inline(always)]
+pub(crate) fn heights_above_surface<T: Real>(
+    level: T,
+    rise: &[T; QUERY_LANES],
+    eta: &[T; QUERY_LANES],
+) -> [T; QUERY_LANES] {
+    core::array::from_fn(|l| (level - eta[l]) + rise[l])
+}
+
+/// [`WaterSurface::elevation_head_and_velocity_lanes`] as its default: the elevations, the
+/// heights above the surface, then [`WaterSurface::pressure_head_and_velocity_lanes`].
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn elevation_head_and_velocity_apart<T: Real, W: WaterSurface<T> + ?Sized>(
+    water: &W,
+    x: &[T; QUERY_LANES],
+    y: &[T; QUERY_LANES],
+    z: &[T; QUERY_LANES],
+    time: T,
+    level: T,
+    rise: &[T; QUERY_LANES],
+    eta: &mut [T; QUERY_LANES],
+    heads: &mut [T; QUERY_LANES],
+    velocities: &mut [Vector3<T>; QUERY_LANES],
+) -> Result<bool, WaterError> {
+    water.elevation_lanes(x, z, time, eta)?;
+    *heads = heights_above_surface(level, rise, eta);
+    water.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)
 }
 
 impl<T: Real, W: WaterSurface<T> + ?Sized> WaterSurface<T> for &W {
@@ -404,6 +433,14 @@ impl<W, T: Real> WithCurrent<W, T> {
     pub fn new(water: W, current: Vector3<T>) -> Self {
         Self { water, current }
     }
+
+    /// The current added to eight velocities of the wrapped surface.
+    #[inline(always)]
+    fn add_current(&self, velocities: &mut [Vector3<T>; QUERY_LANES]) {
+        for u in velocities.iter_mut() {
+            *u += self.current;
+        }
+    }
 }
 
 impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
@@ -470,9 +507,7 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
         out: &mut [Vector3<T>; QUERY_LANES],
     ) {
         self.water.velocity_lanes(x, y, z, heights, time, out);
-        for u in out.iter_mut() {
-            *u += self.current;
-        }
+        self.add_current(out);
     }
     /// The wrapped surface's answer, with the current added to the velocities it gives (as
     /// [`WithCurrent::velocity_lanes`] adds it).
@@ -488,9 +523,7 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
     ) -> Result<bool, WaterError> {
         let answered = self.water.pressure_head_and_velocity_lanes(x, y, z, time, heads, velocities)?;
         if answered {
-            for u in velocities.iter_mut() {
-                *u += self.current;
-            }
+            self.add_current(velocities);
         }
         Ok(answered)
     }
@@ -511,9 +544,7 @@ impl<T: Real, W: WaterSurface<T>> WaterSurface<T> for WithCurrent<W, T> {
         let answered =
             self.water.elevation_head_and_velocity_lanes(x, y, z, time, level, rise, eta, heads, velocities)?;
         if answered {
-            for u in velocities.iter_mut() {
-                *u += self.current;
-            }
+            self.add_current(velocities);
         }
         Ok(answered)
     }
