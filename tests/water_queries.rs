@@ -2,12 +2,13 @@
 //! (`elevations`, `elevation_lanes`) give the point query's heights to the bit, errors
 //! included; every surface's `elevation_bounds` hold wherever it is asked; and the blocks the
 //! step without pieces skips above the water's highest elevation change no bit of its result;
-//! nor does the deep-water waves' answering heads and velocities in one sum.
+//! nor does the deep-water waves' (or their sampled grid's) answering heads and velocities in
+//! one query.
 
 use hull_core::nalgebra::{Isometry3, Point3, Vector3};
 use hull_core::water::{
-    AiryWaves, EdgePolicy, FlatWater, GerstnerWaves, HeightField, QUERY_LANES, SeaState, WaterSurface, WaveComponent,
-    WithCurrent,
+    AiryWaves, EdgePolicy, FlatWater, GerstnerWaves, HeightField, QUERY_LANES, SampleRegion, SeaState, WaterSurface,
+    WaveComponent, WithCurrent,
 };
 use hull_core::{
     BodyMotion, BodyPose, Fluid, HydrodynamicParams, OwnedHull, Real, Scratch, StepInput, WaterError, WaterForces,
@@ -559,4 +560,68 @@ fn the_whole_vertex_query_gives_the_queries_apart_bits() {
     }
     check::<f64>();
     check::<f32>();
+}
+
+/// The same of waves sampled on a grid: one search for each lane's cell serves the
+/// elevation, the head and the velocity where the grid holds the linear pressure and the
+/// velocity (with and without a current); without the velocity, or with the
+/// surface-following pressure, the calls apart. Wet, dry and straddling groups, points off
+/// the grid (which read its edge), in f64 and f32.
+#[test]
+fn a_sampled_grid_gives_the_whole_vertex_query_the_queries_apart_bits() {
+    fn check<T: Real>() -> usize {
+        let deep = SeaState::jonswap(1.5, 6.0, 3.3).with_spreading(4.0).with_seed(5).airy::<T>(32).unwrap();
+        let surface = deep.clone().with_pressure(hull_core::water::WavePressure::SurfaceFollowing);
+        let lit = T::lit;
+        let region = |velocity| SampleRegion {
+            min: Point3::new(lit(-6.0), lit(-2.0), lit(-1.5)),
+            max: Point3::new(lit(6.0), lit(1.0), lit(1.5)),
+            heading: [lit(0.8), lit(0.6)],
+            points: 5000,
+            velocity,
+        };
+        let mut data = vec![T::zero(); hull_core::step::wave_grid_len(5000)];
+        let mut rng = Rng(91);
+        let mut wet_groups = 0;
+        for round in 0..30 {
+            let t = lit(rng.range(0.0, 60.0));
+            for (name, waves, velocity, answers, current) in [
+                ("linear, velocity", &deep, true, true, false),
+                ("linear, velocity, current", &deep, true, true, true),
+                ("linear, no velocity", &deep, false, false, false),
+                ("surface-following", &surface, true, false, false),
+            ] {
+                let grid = waves.sample_grid(&region(velocity), t, &mut data).unwrap().expect("a grid");
+                let grid = match current {
+                    true => grid.with_current(Vector3::new(lit(0.4), T::zero(), lit(-0.7))),
+                    false => grid,
+                };
+                let level = lit(rng.range(-0.5, 0.5));
+                let rise: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-2.0, 1.5)));
+                let x: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-8.0, 8.0)));
+                let z: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-3.0, 3.0)));
+                let y: [T; QUERY_LANES] = core::array::from_fn(|l| level + rise[l]);
+                let mut eta_apart = [T::zero(); QUERY_LANES];
+                grid.elevation_lanes(&x, &z, t, &mut eta_apart).unwrap();
+                let mut heads_apart: [T; QUERY_LANES] = core::array::from_fn(|l| (level - eta_apart[l]) + rise[l]);
+                let mut u_apart = [Vector3::repeat(lit(3.0)); QUERY_LANES];
+                let answered_apart =
+                    grid.pressure_head_and_velocity_lanes(&x, &y, &z, t, &mut heads_apart, &mut u_apart).unwrap();
+                let (mut eta, mut heads, mut u) =
+                    ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [Vector3::repeat(lit(3.0)); QUERY_LANES]);
+                let answered = grid
+                    .elevation_head_and_velocity_lanes(&x, &y, &z, t, level, &rise, &mut eta, &mut heads, &mut u)
+                    .unwrap();
+                assert_eq!((answered, answered_apart), (answers, answers), "{name}, round {round}");
+                assert_eq!(eta, eta_apart, "{name} elevations, round {round}");
+                assert_eq!(heads, heads_apart, "{name} heads, round {round}");
+                assert_eq!(u, u_apart, "{name} velocities, round {round}");
+                wet_groups += usize::from(heads.iter().any(|h| *h < T::zero()));
+            }
+        }
+        wet_groups
+    }
+    // Not vacuous: most groups have a lane under water, where the head and velocity differ.
+    assert!(check::<f64>() >= 60);
+    assert!(check::<f32>() >= 60);
 }

@@ -44,7 +44,10 @@
 use nalgebra::{Point3, Vector3};
 
 use super::airy::{WaveComponent, felt_depth, stretched_depth};
-use super::{QUERY_LANES, WaterSurface, WavePressure, widen_for_rounding};
+use super::{
+    QUERY_LANES, WaterSurface, WavePressure, elevation_head_and_velocity_apart, heights_above_surface,
+    widen_for_rounding,
+};
 use crate::error::WaterError;
 use crate::{Real, trig};
 
@@ -702,6 +705,24 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (first, weights)
     }
 
+    /// Bilinear elevations at eight points in their cells ([`SampledWaves::cells_lanes`]);
+    /// a non-finite coordinate gives NaN.
+    #[inline(always)]
+    fn elevations_in_cells(
+        &self,
+        x: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        (first, weights): (&[usize; QUERY_LANES], &[[T; QUERY_LANES]; 4]),
+        out: &mut [T; QUERY_LANES],
+    ) {
+        for l in 0..QUERY_LANES {
+            let [a, b, c, d] = self.corners(first[l]).map(|at| self.data[at]);
+            let e = weights[0][l] * a + weights[1][l] * b + weights[2][l] * c + weights[3][l] * d;
+            // A non-finite coordinate reads the edge; answer NaN, as the direct sums would.
+            out[l] = if x[l].is_finite() & z[l].is_finite() { e } else { T::lit(f64::NAN) };
+        }
+    }
+
     /// The records of a cell's four nodes from its first's.
     #[inline(always)]
     fn corners(&self, first: usize) -> [usize; 4] {
@@ -774,14 +795,12 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     #[inline(always)]
     fn heads_and_velocities(
         &self,
-        x: &[T; QUERY_LANES],
+        (first, weights): (&[usize; QUERY_LANES], &[[T; QUERY_LANES]; 4]),
         y: &[T; QUERY_LANES],
-        z: &[T; QUERY_LANES],
         [pressure, velocity]: [usize; 2],
         heads: &mut [T; QUERY_LANES],
         velocities: &mut [Vector3<T>; QUERY_LANES],
     ) {
-        let (first, weights) = self.cells_lanes(x, z);
         // Loop by loop over the lanes: `array::from_fn` here stays a call per lane.
         let mut wet = [false; QUERY_LANES];
         for l in 0..QUERY_LANES {
@@ -906,12 +925,7 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
     ) -> Result<(), WaterError> {
         self.check_time(time)?;
         let (first, weights) = self.cells_lanes(x, z);
-        for l in 0..QUERY_LANES {
-            let [a, b, c, d] = self.corners(first[l]).map(|at| self.data[at]);
-            let e = weights[0][l] * a + weights[1][l] * b + weights[2][l] * c + weights[3][l] * d;
-            // A non-finite coordinate reads the edge; answer NaN, as the direct sums would.
-            out[l] = if x[l].is_finite() & z[l].is_finite() { e } else { T::lit(f64::NAN) };
-        }
+        self.elevations_in_cells(x, z, (&first, &weights), out);
         Ok(())
     }
 
@@ -975,7 +989,36 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
             return Ok(false);
         };
         debug_assert_eq!(self.per_level, BOTH_PLANES);
-        self.heads_and_velocities(x, y, z, [pressure, velocity], heads, velocities);
+        let (first, weights) = self.cells_lanes(x, z);
+        self.heads_and_velocities((&first, &weights), y, [pressure, velocity], heads, velocities);
+        Ok(true)
+    }
+
+    /// The elevations, heads and velocities from one search for each lane's cell (the
+    /// calls apart find it twice), when the grid holds both the linear pressure and the
+    /// velocity; otherwise the calls apart. The same bits as the calls apart.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn elevation_head_and_velocity_lanes(
+        &self,
+        x: &[T; QUERY_LANES],
+        y: &[T; QUERY_LANES],
+        z: &[T; QUERY_LANES],
+        time: T,
+        level: T,
+        rise: &[T; QUERY_LANES],
+        eta: &mut [T; QUERY_LANES],
+        heads: &mut [T; QUERY_LANES],
+        velocities: &mut [Vector3<T>; QUERY_LANES],
+    ) -> Result<bool, WaterError> {
+        let (Some(velocity), Some(pressure)) = (self.velocity, self.pressure) else {
+            return elevation_head_and_velocity_apart(self, x, y, z, time, level, rise, eta, heads, velocities);
+        };
+        self.check_time(time)?;
+        let (first, weights) = self.cells_lanes(x, z);
+        self.elevations_in_cells(x, z, (&first, &weights), eta);
+        *heads = heights_above_surface(level, rise, eta);
+        self.heads_and_velocities((&first, &weights), y, [pressure, velocity], heads, velocities);
         Ok(true)
     }
 
