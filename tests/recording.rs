@@ -2,7 +2,8 @@
 //! `prost-reflect` from the protobuf descriptors its channel carries (as Foxglove decodes
 //! them): the channels and schemas Foxglove expects, the message counts, increasing
 //! timestamps, the recorded poses equal to the simulated ones, a file left readable by a run
-//! that stops on an error, and the same bytes from the same run.
+//! that stops on an error, the same bytes from the same run, and steps that reuse their
+//! messages' storage (`tests/support/counting_allocator.rs`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Cursor;
@@ -17,6 +18,10 @@ use hull_rapier::{FloatingBodySet, HullSource};
 use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, Value as ReflectValue};
 use rapier3d::prelude::*;
 use serde_json::Value;
+
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations_during;
 
 fn waves() -> AiryWaves<f32, [WaveComponent<f32>; 2]> {
     let comps = [
@@ -519,4 +524,38 @@ fn a_failed_write_is_reported() {
     let (k, e) = failed.expect("a full disk stops the recording");
     assert!(matches!(&e, RecordError::Io(io) if io.kind() == std::io::ErrorKind::StorageFull), "step {k}: {e}");
     assert!(e.to_string().contains("disk full"), "{e}");
+}
+
+/// Once running, a recorded step builds its messages in the storage of the last (names,
+/// ids, transforms, stats, primitives): with every topic at every step of two bodies, most
+/// steps allocate nothing, and the rest are the MCAP writer's, at its chunks (each body's
+/// messages allocated about ten times per step before, so that no step was quiet).
+#[test]
+fn recorded_steps_reuse_their_messages_storage() {
+    let (mut world, mut floating, _) = scene();
+    let water = waves();
+    let options = RecordOptions { rates: TopicRates::ALL, ..RecordOptions::default() };
+    let mut recorder = Recorder::new(Cursor::new(Vec::with_capacity(1 << 26)), options).unwrap();
+    recorder.set_name(floating.iter().next().unwrap().0, "wigley");
+    let dt = f64::from(world.integration_parameters.dt);
+    let (warm_up, counted) = (100, 300);
+    let mut per_step = Vec::with_capacity(counted);
+    for k in 0..warm_up + counted {
+        floating.update_world(&mut world, &water);
+        world.step();
+        let time = (k + 1) as f64 * dt;
+        let n = allocations_during(|| assert!(recorder.record(time, &world.bodies, &floating, &water).unwrap()));
+        if k >= warm_up {
+            per_step.push(n);
+        }
+    }
+    let total: usize = per_step.iter().sum();
+    let quiet = per_step.iter().filter(|&&n| n == 0).count();
+    println!("{total} allocations over {counted} steps; {quiet} steps without any");
+    // An allocation of ours in every step would leave none quiet; the writer's chunks, a
+    // fifth of them (three quarters quiet on 2026-12-24, about two allocations per step).
+    assert!(quiet * 10 >= counted * 6, "only {quiet} of {counted} steps allocated nothing");
+    assert!(total < 4 * counted, "{total} allocations over {counted} recorded steps");
+    // The run still records what it ran.
+    assert!(recorder.finish().unwrap().into_inner().len() > 100_000);
 }

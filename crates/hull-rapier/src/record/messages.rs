@@ -34,14 +34,27 @@ pub(super) fn quaternion(q: &UnitQuaternion<f32>) -> Quaternion {
     Quaternion { x: f64::from(q.i), y: f64::from(q.j), z: f64::from(q.k), w: f64::from(q.w) }
 }
 
-/// A transform `parent → child`.
-pub(super) fn transform(nanos: u64, parent: &str, child: &str, pose: &Isometry3<f32>) -> FrameTransform {
-    FrameTransform {
-        timestamp: Some(timestamp(nanos)),
-        parent_frame_id: parent.to_owned(),
-        child_frame_id: child.to_owned(),
-        translation: Some(vector(&pose.translation.vector)),
-        rotation: Some(quaternion(&pose.rotation)),
+/// Sets `out` to the transform `parent → child`, in place: its names keep their storage,
+/// so that a step's transforms allocate nothing once written.
+pub(super) fn set_transform(out: &mut FrameTransform, nanos: u64, parent: &str, child: &str, pose: &Isometry3<f32>) {
+    out.timestamp = Some(timestamp(nanos));
+    parent.clone_into(&mut out.parent_frame_id);
+    child.clone_into(&mut out.child_frame_id);
+    out.translation = Some(vector(&pose.translation.vector));
+    out.rotation = Some(quaternion(&pose.rotation));
+}
+
+/// Sets `out` to `name/suffix` in place (no allocation when it already is, or has room).
+pub(super) fn set_entity_id(out: &mut String, name: &str, suffix: &str) {
+    let same = out.len() == name.len() + 1 + suffix.len()
+        && out.starts_with(name)
+        && out[name.len()..].starts_with('/')
+        && out.ends_with(suffix);
+    if !same {
+        out.clear();
+        out.push_str(name);
+        out.push('/');
+        out.push_str(suffix);
     }
 }
 
@@ -73,9 +86,9 @@ impl Scene {
         self.len = 0;
     }
 
-    /// The next entity, reset to `id` in `frame` at `nanos`, its primitives emptied but
-    /// keeping their capacity.
-    fn next(&mut self, nanos: u64, frame: &str, id: &str) -> &mut Entity {
+    /// The next entity, reset to the id `name/suffix` in `frame` at `nanos`, its primitives
+    /// emptied but keeping their capacity (and its strings theirs).
+    fn next(&mut self, nanos: u64, frame: &str, (name, suffix): (&str, &str)) -> &mut Entity {
         let k = self.len;
         self.len += 1;
         if self.update.entities.len() <= k {
@@ -86,9 +99,7 @@ impl Scene {
         if e.frame_id != frame {
             frame.clone_into(&mut e.frame_id);
         }
-        if e.id != id {
-            id.clone_into(&mut e.id);
-        }
+        set_entity_id(&mut e.id, name, suffix);
         // Entities in a body's frame move with it between messages.
         e.frame_locked = frame != WORLD_FRAME;
         e.arrows.clear();
@@ -117,8 +128,7 @@ fn xyz(p: &Point3<f32>) -> [f32; 3] {
 
 /// The hull mesh of one body, in the body's frame (locked to it).
 pub(super) fn mesh(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBody) {
-    let id = format!("{name}/hull");
-    let t = triangle_list(scene.next(nanos, name, &id), [0.75, 0.75, 0.72, 0.35]);
+    let t = triangle_list(scene.next(nanos, name, (name, "hull")), [0.75, 0.75, 0.72, 0.35]);
     let mut base = 0u32;
     for part in body.parts() {
         t.points.extend(part.mesh().vertices().iter().map(xyz));
@@ -135,14 +145,13 @@ pub(super) fn mesh(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBod
 /// value: a waterline point is computed from its edge's two vertices alone, so the two
 /// triangles of the edge (and the two pieces of a cut quadrilateral) have it bit for bit.
 pub(super) fn wetted(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBody) {
-    let id = format!("{name}/wetted");
     let g = body.forces().center_of_mass;
     let vertices: usize = body.parts().iter().map(|p| p.mesh().vertices().len()).sum();
     let (mut slots, mut shared) = (std::mem::take(&mut scene.slots), std::mem::take(&mut scene.shared));
     slots.clear();
     slots.resize(vertices, u32::MAX);
     shared.clear();
-    let e = scene.next(nanos, WORLD_FRAME, &id);
+    let e = scene.next(nanos, WORLD_FRAME, (name, "wetted"));
     let t = triangle_list(e, [0.1, 0.35, 0.9, 0.7]);
     let mut base = 0usize;
     for part in body.parts() {
@@ -208,8 +217,7 @@ const TOTAL_COLOR: [f32; 3] = [1.0, 1.0, 1.0];
 
 /// Force arrows at the centre of mass, `scale` m/N: each kind, the propulsion and the total.
 pub(super) fn forces(scene: &mut Scene, nanos: u64, name: &str, body: &FloatingBody, scale: f32) {
-    let id = format!("{name}/forces");
-    let e = scene.next(nanos, WORLD_FRAME, &id);
+    let e = scene.next(nanos, WORLD_FRAME, (name, "forces"));
     let forces = body.forces();
     let g = forces.center_of_mass;
     let kinds = forces.breakdown.iter().map(|(kind, w)| (w.force, kind_color(kind)));
@@ -246,7 +254,6 @@ pub(super) fn water<S: WaterSurface<f32> + ?Sized>(
     water: &S,
     time: f32,
 ) {
-    let id = format!("{name}/water");
     let n = patch.cells as usize;
     let step = 2.0 * patch.half_extent / n as f32;
     // Eight points at a time through the water's lane query, the step's own vector path (an
@@ -279,7 +286,7 @@ pub(super) fn water<S: WaterSurface<f32> + ?Sized>(
         return;
     }
     let grid = std::mem::take(&mut scene.grid);
-    let t = triangle_list(scene.next(nanos, WORLD_FRAME, &id), [0.0, 0.45, 0.65, 0.45]);
+    let t = triangle_list(scene.next(nanos, WORLD_FRAME, (name, "water")), [0.0, 0.45, 0.65, 0.45]);
     t.points.extend(grid.points.iter().zip(&grid.heights).map(|(p, &eta)| [p.x, eta, p.z]));
     let at = |row: usize, col: usize| (row * (n + 1) + col) as u32;
     // Counter-clockwise seen from above (+Y).

@@ -56,7 +56,7 @@ use std::marker::PhantomData;
 use std::path::Path;
 use std::sync::{Arc, Mutex, PoisonError};
 
-use foxglove::messages::FrameTransforms;
+use foxglove::messages::{FrameTransform, FrameTransforms};
 use foxglove::{
     Context, Encode, FoxgloveError, McapCompression, McapWriteOptions, McapWriterHandle, PartialMetadata, RawChannel,
     SinkId,
@@ -387,6 +387,8 @@ struct BodyChannel {
     name: String,
     stats: Typed<messages::StatsWire>,
     arrow_scale: f32,
+    /// Its stats message, refilled in place each step.
+    message: messages::StatsWire,
 }
 
 impl Recorder<BufWriter<File>> {
@@ -507,8 +509,11 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
             Translation3::identity(),
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f32::consts::FRAC_PI_2),
         );
-        self.transforms.transforms.clear();
-        self.transforms.transforms.push(messages::transform(nanos, ROOT_FRAME, WORLD_FRAME, &root));
+        // Refilled in place (the bodies' names keep their storage), cut to this step's at the end.
+        let transforms = &mut self.transforms.transforms;
+        transforms.resize_with(transforms.len().max(1), Default::default);
+        messages::set_transform(&mut transforms[0], nanos, ROOT_FRAME, WORLD_FRAME, &root);
+        let mut written = 1;
         self.meshes.begin();
         self.wetted.begin();
         self.forces.begin();
@@ -523,11 +528,17 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
                 let stats = Typed::new(&self.context, topic);
                 let arrow_scale = self.options.arrow_scale.unwrap_or_else(|| automatic_arrow_scale(body, floating));
                 messages::mesh(&mut self.meshes, nanos, &name, body);
-                self.bodies.insert(handle, BodyChannel { name, stats, arrow_scale });
+                let message = messages::StatsWire(BodyStats::default());
+                self.bodies.insert(handle, BodyChannel { name, stats, arrow_scale, message });
             }
-            let channel = &self.bodies[&handle];
+            let channel = self.bodies.get_mut(&handle).expect("inserted above");
             let name = channel.name.as_str();
-            self.transforms.transforms.push(messages::transform(nanos, WORLD_FRAME, name, &pose));
+            let transforms = &mut self.transforms.transforms;
+            if transforms.len() == written {
+                transforms.push(FrameTransform::default());
+            }
+            messages::set_transform(&mut transforms[written], nanos, WORLD_FRAME, name, &pose);
+            written += 1;
             if with_wetted {
                 messages::wetted(&mut self.wetted, nanos, name, body);
             }
@@ -538,9 +549,10 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
                 messages::water(&mut self.water, nanos, name, body.center_of_mass(), patch, water, time as f32);
             }
             let draft = draft(body, &pose, water, time as f32);
-            let stats = stats_message(nanos, time, name, &pose, &velocity, draft, body);
-            channel.stats.log(&messages::StatsWire(stats), nanos, &mut self.buffer, None)?;
+            fill_stats(&mut channel.message.0, nanos, time, name, &pose, &velocity, draft, body);
+            channel.stats.log(&channel.message, nanos, &mut self.buffer, None)?;
         }
+        self.transforms.transforms.truncate(written);
         let meshes = self.meshes.finish();
         if !meshes.entities.is_empty() {
             self.channels.mesh.log(meshes, nanos, &mut self.buffer, None)?;
@@ -700,9 +712,10 @@ fn draft<S: WaterSurface<f32> + ?Sized>(body: &FloatingBody, pose: &Isometry3<f3
     })
 }
 
-/// One body's [`BodyStats`].
+/// One body's [`BodyStats`] into `out`, in place: its strings keep their storage.
 #[allow(clippy::too_many_arguments)]
-fn stats_message(
+fn fill_stats(
+    out: &mut BodyStats,
     nanos: u64,
     time: f64,
     name: &str,
@@ -710,19 +723,24 @@ fn stats_message(
     velocity: &Vector3<f32>,
     draft: f32,
     body: &FloatingBody,
-) -> BodyStats {
+) {
     let forces = body.forces();
     let (yaw, pitch, roll) = yaw_pitch_roll(&pose.rotation);
     let submerged: usize = body.parts().iter().map(|p| p.submerged().len()).sum();
-    let status = match body.status() {
-        Ok(()) => "ok".to_owned(),
-        Err(reason) => reason.to_string(),
-    };
+    let mut status = std::mem::take(&mut out.status);
+    status.clear();
+    match body.status() {
+        Ok(()) => status.push_str("ok"),
+        // Writing into a `String` cannot fail.
+        Err(reason) => drop(fmt::Write::write_fmt(&mut status, format_args!("{reason}"))),
+    }
+    let mut name_field = std::mem::take(&mut out.body);
+    name.clone_into(&mut name_field);
     let ratio = body.parts().first().and_then(|p| p.last_forces()).map_or(0.0, |f| f.submerged_area_ratio());
-    BodyStats {
+    *out = BodyStats {
         timestamp: messages::timestamp(nanos),
         time,
-        body: name.to_owned(),
+        body: name_field,
         status,
         position: Vec3::from(&pose.translation.vector),
         center_of_mass: Vec3::from(&forces.center_of_mass.coords),
@@ -742,5 +760,5 @@ fn stats_message(
         torque: Vec3::from(&forces.torque),
         propulsion: WrenchStats::from(&forces.propulsion),
         kinds: ForceKinds::from(&forces.breakdown),
-    }
+    };
 }
