@@ -59,7 +59,8 @@ impl PartialEq for FloatingHull {
 pub enum Radiation {
     /// Solved from the hull at registration by hull's boundary-element method, at the
     /// body's natural frequencies floating upright at rest (the default: periods and decays
-    /// as linear potential flow gives them). Costs about 0.2 s per frequency for 600
+    /// as linear potential flow gives them), and again when a registered body's setting
+    /// changes to `Auto` from `Off` or `Given`. Costs about 0.2 s per frequency for 600
     /// triangles under water, once per hull model and mass in the process; above
     /// `hull_rapier::RADIATION_TRIANGLE_LIMIT` triangles the body gets none and
     /// [`FloatingStatus::Active`]'s `radiation_error` says why.

@@ -117,6 +117,9 @@ struct Tracked {
     handle: FloatingBodyHandle,
     body: RigidBodyHandle,
     hull: FloatingHull,
+    /// Whether its coefficients are [`Radiation::Auto`]'s, so that a change to `Auto` from
+    /// `Off` or `Given` solves them (and a change of the other settings does not).
+    auto_radiation: bool,
 }
 
 impl FloatingBodies {
@@ -262,7 +265,17 @@ fn apply_water_forces(
         let failed = matches!(state.status, FloatingStatus::Failed(_));
         if tracked || (failed && !f.is_changed() && !rebuild.contains(&entity)) {
             if tracked && f.is_changed() {
-                configure(context.set.get_mut(context.tracked[&entity].handle), &f, &mut state);
+                let entry = context.tracked.get_mut(&entity).expect("tracked");
+                let auto = matches!(f.radiation, Radiation::Auto);
+                let solve = auto && !entry.auto_radiation;
+                entry.auto_radiation = auto;
+                let handle = entry.handle;
+                if solve {
+                    // The outcome is the body's `radiation_error`, which `configure` reports.
+                    context.set.fluid = fluid(density, config);
+                    let _ = context.set.compute_radiation(handle, &rapier.bodies);
+                }
+                configure(context.set.get_mut(handle), &f, &mut state);
             }
             continue;
         }
@@ -274,7 +287,10 @@ fn apply_water_forces(
         };
         match context.set.insert(&rapier.bodies, &colliders.colliders, handle.0, source) {
             Ok(h) => {
-                context.tracked.insert(entity, Tracked { handle: h, body: handle.0, hull: f.hull.clone() });
+                let auto_radiation = context.set.auto_radiation;
+                context
+                    .tracked
+                    .insert(entity, Tracked { handle: h, body: handle.0, hull: f.hull.clone(), auto_radiation });
                 configure(context.set.get_mut(h), &f, &mut state);
             }
             Err(error) => {
@@ -357,6 +373,7 @@ fn configure(fb: Option<&mut FloatingBody>, f: &Floating, state: &mut FloatingSt
     fb.params = f.params;
     fb.keep_pieces = f.keep_pieces;
     match &f.radiation {
+        // Solved at registration, or on the change to `Auto` before this call.
         Radiation::Auto => {}
         Radiation::Off => fb.radiation = None,
         Radiation::Given(coefficients) => fb.radiation = Some(**coefficients),

@@ -311,6 +311,40 @@ fn a_changed_collider_rebuilds_the_hull() {
     assert!((s.draft.unwrap() - 0.2).abs() < 2e-3, "draft {:?}", s.draft);
 }
 
+/// Switching a floating body's [`Radiation`] takes effect at the next update, both ways:
+/// `Auto` gives the coefficients a body registered with `Auto` gets, from `Off` and from
+/// `Given` alike; `Given` gives its own; `Off` none.
+#[test]
+fn a_changed_radiation_setting_takes_effect() {
+    let mut app = app(fixed(1), DT, HullWater::fresh(FlatWater::new(0.0)));
+    let at = |x: f32| Vec3::new(x, 0.5, 0.0);
+    let off = Floating::from_colliders().radiation(Radiation::Off);
+    let cube = app.world_mut().spawn(seed_cube_at(800.0, at(0.0), off)).id();
+    let reference = app.world_mut().spawn(seed_cube_at(800.0, at(5.0), Floating::from_colliders())).id();
+    run(&mut app, 2);
+    let radiation = |app: &App, entity| app.world().resource::<FloatingBodies>().get(entity).unwrap().radiation;
+    let auto = radiation(&app, reference).expect("the default solves the cube's coefficients");
+    assert_eq!(radiation(&app, cube), None);
+    let given =
+        hull_bevy::hull_core::radiation::RadiationCoefficients::new(auto.added_mass() * 2.0, auto.damping() * 3.0)
+            .unwrap();
+    let settings = [
+        (Radiation::Auto, Some(auto)),
+        (Radiation::Given(Box::new(given)), Some(given)),
+        (Radiation::Auto, Some(auto)),
+        (Radiation::Off, None),
+        (Radiation::Auto, Some(auto)),
+    ];
+    for (setting, expected) in settings {
+        let name = format!("{setting:?}");
+        app.world_mut().get_mut::<Floating>(cube).unwrap().radiation = setting;
+        run(&mut app, 1);
+        assert_eq!(radiation(&app, cube), expected, "after the change to {name}");
+        let status = state(&app, cube).status;
+        assert!(matches!(status, FloatingStatus::Active { radiation_error: None }), "{name}: {status:?}");
+    }
+}
+
 #[test]
 fn a_body_that_cannot_float_says_why() {
     let mut app = app(fixed(1), DT, HullWater::default());
