@@ -511,6 +511,33 @@ fn heads_and_velocities_in_one_sum_change_no_bit_of_the_step() {
     assert!(check::<f32>() >= 30);
 }
 
+/// `water`'s `elevation_head_and_velocity_lanes` at the points `(x, level + rise, z)` at
+/// `t` against `elevation_lanes`, the heights `(level − η) + rise` and
+/// `pressure_head_and_velocity_lanes`, to the bit; both answer `answers`. Returns the heads.
+fn whole_query_against_apart<T: Real, W: WaterSurface<T> + ?Sized>(
+    water: &W,
+    (x, z, t): (&[T; QUERY_LANES], &[T; QUERY_LANES], T),
+    (level, rise): (T, &[T; QUERY_LANES]),
+    answers: bool,
+    what: &str,
+) -> [T; QUERY_LANES] {
+    let y: [T; QUERY_LANES] = core::array::from_fn(|l| level + rise[l]);
+    let mut eta_apart = [T::zero(); QUERY_LANES];
+    water.elevation_lanes(x, z, t, &mut eta_apart).unwrap();
+    let mut heads_apart: [T; QUERY_LANES] = core::array::from_fn(|l| (level - eta_apart[l]) + rise[l]);
+    let mut u_apart = [Vector3::repeat(T::lit(3.0)); QUERY_LANES];
+    let answered_apart = water.pressure_head_and_velocity_lanes(x, &y, z, t, &mut heads_apart, &mut u_apart).unwrap();
+    let (mut eta, mut heads, mut u) =
+        ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [Vector3::repeat(T::lit(3.0)); QUERY_LANES]);
+    let answered =
+        water.elevation_head_and_velocity_lanes(x, &y, z, t, level, rise, &mut eta, &mut heads, &mut u).unwrap();
+    assert_eq!((answered, answered_apart), (answers, answers), "{what}");
+    assert_eq!(eta, eta_apart, "{what}: elevations");
+    assert_eq!(heads, heads_apart, "{what}: heads");
+    assert_eq!(u, u_apart, "{what}: velocities");
+    heads
+}
+
 /// `elevation_head_and_velocity_lanes` against `elevation_lanes`, the heights and
 /// `pressure_head_and_velocity_lanes` (and, where those decline, `pressure_head_lanes`) to
 /// the bit: deep water with fewer components than the query keeps the sines of and with more,
@@ -538,23 +565,14 @@ fn the_whole_vertex_query_gives_the_queries_apart_bits() {
             let rise: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-3.0, 2.5)));
             let x: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-50.0, 50.0)));
             let z: [T; QUERY_LANES] = core::array::from_fn(|_| T::lit(rng.range(-50.0, 50.0)));
-            let y: [T; QUERY_LANES] = core::array::from_fn(|l| level + rise[l]);
             for &(name, water, answers) in &waters {
-                let mut eta_apart = [T::zero(); QUERY_LANES];
-                water.elevation_lanes(&x, &z, t, &mut eta_apart).unwrap();
-                let mut heads_apart: [T; QUERY_LANES] = core::array::from_fn(|l| (level - eta_apart[l]) + rise[l]);
-                let mut u_apart = [Vector3::repeat(T::lit(3.0)); QUERY_LANES];
-                let answered_apart =
-                    water.pressure_head_and_velocity_lanes(&x, &y, &z, t, &mut heads_apart, &mut u_apart).unwrap();
-                let (mut eta, mut heads, mut u) =
-                    ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [Vector3::repeat(T::lit(3.0)); QUERY_LANES]);
-                let answered = water
-                    .elevation_head_and_velocity_lanes(&x, &y, &z, t, level, &rise, &mut eta, &mut heads, &mut u)
-                    .unwrap();
-                assert_eq!((answered, answered_apart), (answers, answers), "{name}, round {round}");
-                assert_eq!(eta, eta_apart, "{name} elevations, round {round}");
-                assert_eq!(heads, heads_apart, "{name} heads, round {round}");
-                assert_eq!(u, u_apart, "{name} velocities, round {round}");
+                whole_query_against_apart(
+                    water,
+                    (&x, &z, t),
+                    (level, &rise),
+                    answers,
+                    &format!("{name}, round {round}"),
+                );
             }
         }
     }
@@ -600,22 +618,8 @@ fn a_sampled_grid_gives_the_whole_vertex_query_the_queries_apart_bits() {
                 let rise: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-2.0, 1.5)));
                 let x: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-8.0, 8.0)));
                 let z: [T; QUERY_LANES] = core::array::from_fn(|_| lit(rng.range(-3.0, 3.0)));
-                let y: [T; QUERY_LANES] = core::array::from_fn(|l| level + rise[l]);
-                let mut eta_apart = [T::zero(); QUERY_LANES];
-                grid.elevation_lanes(&x, &z, t, &mut eta_apart).unwrap();
-                let mut heads_apart: [T; QUERY_LANES] = core::array::from_fn(|l| (level - eta_apart[l]) + rise[l]);
-                let mut u_apart = [Vector3::repeat(lit(3.0)); QUERY_LANES];
-                let answered_apart =
-                    grid.pressure_head_and_velocity_lanes(&x, &y, &z, t, &mut heads_apart, &mut u_apart).unwrap();
-                let (mut eta, mut heads, mut u) =
-                    ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES], [Vector3::repeat(lit(3.0)); QUERY_LANES]);
-                let answered = grid
-                    .elevation_head_and_velocity_lanes(&x, &y, &z, t, level, &rise, &mut eta, &mut heads, &mut u)
-                    .unwrap();
-                assert_eq!((answered, answered_apart), (answers, answers), "{name}, round {round}");
-                assert_eq!(eta, eta_apart, "{name} elevations, round {round}");
-                assert_eq!(heads, heads_apart, "{name} heads, round {round}");
-                assert_eq!(u, u_apart, "{name} velocities, round {round}");
+                let what = format!("{name}, round {round}");
+                let heads = whole_query_against_apart(&grid, (&x, &z, t), (level, &rise), answers, &what);
                 wet_groups += usize::from(heads.iter().any(|h| *h < T::zero()));
             }
         }
