@@ -34,9 +34,21 @@ pub(super) fn quaternion(q: &UnitQuaternion<f32>) -> Quaternion {
     Quaternion { x: f64::from(q.i), y: f64::from(q.j), z: f64::from(q.k), w: f64::from(q.w) }
 }
 
-/// Sets `out` to the transform `parent → child`, in place: its names keep their storage,
-/// so that a step's transforms allocate nothing once written.
-pub(super) fn set_transform(out: &mut FrameTransform, nanos: u64, parent: &str, child: &str, pose: &Isometry3<f32>) {
+/// Sets entry `k` of `list` (added if `list` is shorter) to the transform `parent → child`,
+/// in place: its names keep their storage, so that a step's transforms allocate nothing once
+/// written.
+pub(super) fn set_transform(
+    list: &mut Vec<FrameTransform>,
+    k: usize,
+    nanos: u64,
+    parent: &str,
+    child: &str,
+    pose: &Isometry3<f32>,
+) {
+    if list.len() <= k {
+        list.resize_with(k + 1, FrameTransform::default);
+    }
+    let out = &mut list[k];
     out.timestamp = Some(timestamp(nanos));
     parent.clone_into(&mut out.parent_frame_id);
     child.clone_into(&mut out.child_frame_id);

@@ -56,7 +56,7 @@ use std::marker::PhantomData;
 use std::path::Path;
 use std::sync::{Arc, Mutex, PoisonError};
 
-use foxglove::messages::{FrameTransform, FrameTransforms};
+use foxglove::messages::FrameTransforms;
 use foxglove::{
     Context, Encode, FoxgloveError, McapCompression, McapWriteOptions, McapWriterHandle, PartialMetadata, RawChannel,
     SinkId,
@@ -387,7 +387,7 @@ struct BodyChannel {
     name: String,
     stats: Typed<messages::StatsWire>,
     arrow_scale: f32,
-    /// Its stats message, refilled in place each step.
+    /// Its stats message (its `body` set once, to `name`), refilled in place each step.
     message: messages::StatsWire,
 }
 
@@ -510,9 +510,7 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f32::consts::FRAC_PI_2),
         );
         // Refilled in place (the bodies' names keep their storage), cut to this step's at the end.
-        let transforms = &mut self.transforms.transforms;
-        transforms.resize_with(transforms.len().max(1), Default::default);
-        messages::set_transform(&mut transforms[0], nanos, ROOT_FRAME, WORLD_FRAME, &root);
+        messages::set_transform(&mut self.transforms.transforms, 0, nanos, ROOT_FRAME, WORLD_FRAME, &root);
         let mut written = 1;
         self.meshes.begin();
         self.wetted.begin();
@@ -528,16 +526,12 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
                 let stats = Typed::new(&self.context, topic);
                 let arrow_scale = self.options.arrow_scale.unwrap_or_else(|| automatic_arrow_scale(body, floating));
                 messages::mesh(&mut self.meshes, nanos, &name, body);
-                let message = messages::StatsWire(BodyStats::default());
+                let message = messages::StatsWire(BodyStats { body: name.clone(), ..BodyStats::default() });
                 self.bodies.insert(handle, BodyChannel { name, stats, arrow_scale, message });
             }
             let channel = self.bodies.get_mut(&handle).expect("inserted above");
             let name = channel.name.as_str();
-            let transforms = &mut self.transforms.transforms;
-            if transforms.len() == written {
-                transforms.push(FrameTransform::default());
-            }
-            messages::set_transform(&mut transforms[written], nanos, WORLD_FRAME, name, &pose);
+            messages::set_transform(&mut self.transforms.transforms, written, nanos, WORLD_FRAME, name, &pose);
             written += 1;
             if with_wetted {
                 messages::wetted(&mut self.wetted, nanos, name, body);
@@ -549,7 +543,7 @@ impl<W: Write + Seek + Send + 'static> Recorder<W> {
                 messages::water(&mut self.water, nanos, name, body.center_of_mass(), patch, water, time as f32);
             }
             let draft = draft(body, &pose, water, time as f32);
-            fill_stats(&mut channel.message.0, nanos, time, name, &pose, &velocity, draft, body);
+            fill_stats(&mut channel.message.0, nanos, time, &pose, &velocity, draft, body);
             channel.stats.log(&channel.message, nanos, &mut self.buffer, None)?;
         }
         self.transforms.transforms.truncate(written);
@@ -712,13 +706,12 @@ fn draft<S: WaterSurface<f32> + ?Sized>(body: &FloatingBody, pose: &Isometry3<f3
     })
 }
 
-/// One body's [`BodyStats`] into `out`, in place: its strings keep their storage.
-#[allow(clippy::too_many_arguments)]
+/// One body's [`BodyStats`] into `out`, in place: its name stays, its status keeps its
+/// storage.
 fn fill_stats(
     out: &mut BodyStats,
     nanos: u64,
     time: f64,
-    name: &str,
     pose: &Isometry3<f32>,
     velocity: &Vector3<f32>,
     draft: f32,
@@ -734,13 +727,11 @@ fn fill_stats(
         // Writing into a `String` cannot fail.
         Err(reason) => drop(fmt::Write::write_fmt(&mut status, format_args!("{reason}"))),
     }
-    let mut name_field = std::mem::take(&mut out.body);
-    name.clone_into(&mut name_field);
     let ratio = body.parts().first().and_then(|p| p.last_forces()).map_or(0.0, |f| f.submerged_area_ratio());
     *out = BodyStats {
         timestamp: messages::timestamp(nanos),
         time,
-        body: name_field,
+        body: std::mem::take(&mut out.body),
         status,
         position: Vec3::from(&pose.translation.vector),
         center_of_mass: Vec3::from(&forces.center_of_mass.coords),
