@@ -272,29 +272,23 @@ pub(crate) fn sample_airy<'d, T: Real>(
     // so that a vertex reads each corner's two levels as one run of memory.
     let nodes = layout.nx * layout.nz;
     // Each component's phase walks along the rows by rotation (`Phases`), kept at the end of
-    // `data`; the elevations go to its first `nodes` entries for now, and to the records once
-    // their size is known. Each component's `cos θ`, `sin θ` at the current run of eight
-    // nodes follow the phases.
+    // `data` with each component's `cos θ`, `sin θ` at the current run of eight nodes; the
+    // elevations go to its first `nodes` entries for now, and to the records once their size
+    // is known.
     let phase_room = n.saturating_mul(PHASE_FLOATS + 2 * QUERY_LANES);
     if data.len() < nodes.saturating_add(phase_room) {
         return Ok(None);
     }
     let (data, phase_data) = data.split_at_mut(data.len() - phase_room);
     let (phase_data, phase_waves) = phase_data.split_at_mut(n * PHASE_FLOATS);
-    let mut phases = Phases::new(waves.components, &layout, phase_data);
+    let (waves_data, _) = phase_waves.as_chunks_mut::<QUERY_LANES>();
+    let mut phases = Phases::new(waves.components, &layout, phase_data, waves_data);
     // The elevation on the nodes first: its highest value bounds the depth the levels must
     // reach.
     let (mut lowest, mut highest) = (T::max_value().unwrap_or(T::zero()), T::min_value().unwrap_or(T::zero()));
     for row in 0..layout.nz {
         for first in (0..layout.nx).step_by(QUERY_LANES) {
-            phases.anchor(waves.components, &layout, row, first, time);
-            let mut out = [waves.mean_level; QUERY_LANES];
-            for (c, k) in waves.components.iter().zip(0..) {
-                let (_, cos) = phases.next_chunk(k);
-                for l in 0..QUERY_LANES {
-                    out[l] += c.amplitude * cos[l];
-                }
-            }
+            let out = phases.at(waves.components, &layout, (row, first), time, waves.mean_level);
             let count = QUERY_LANES.min(layout.nx - first);
             data[row * layout.nx + first..][..count].copy_from_slice(&out[..count]);
             for &e in &out[..count] {
@@ -332,11 +326,9 @@ pub(crate) fn sample_airy<'d, T: Real>(
     if grid_cost >= direct || quantities > MAX_QUANTITIES || !fits {
         return Ok(None);
     }
-    // The elevations to their records, from the last node back (a record never lies below
-    // the entry it is moved from).
-    for node in (0..nodes).rev() {
-        data[node * record] = data[node];
-    }
+    // The records: the second pass below writes each node's whole record, its elevation
+    // again (the same walk and sum, so the same bits); without it they are the elevations
+    // already in place.
     let (records_data, rest) = data.split_at_mut(records);
     let table_data = &mut rest[..table];
     fill_table(waves, levels, level_spacing, pressure, region.velocity, table_data);
@@ -344,19 +336,15 @@ pub(crate) fn sample_airy<'d, T: Real>(
     // velocity's `u_x, u_x', u_z, u_z'`), then those with `sin θ` (`u_y, u_y'`).
     let cos_planes = if pressure { PRESSURE_PLANES } else { 0 } + if region.velocity { 4 } else { 0 };
     // Per row and run of eight nodes: every component's `cos θ` and `sin θ` into `waves`
-    // first, then each quantity's sum over the components, a few quantities at a time in
-    // registers (`weighted_sums`), then out to the eight records. (Adding each component
-    // to every quantity's sum in turn loaded and stored all the sums once per component.)
-    let (waves_data, _) = phase_waves.as_chunks_mut::<QUERY_LANES>();
+    // first (and the elevations), then each quantity's sum over the components, a few
+    // quantities at a time in registers (`weighted_sums`), then out to the eight records.
+    // (Adding each component to every quantity's sum in turn loaded and stored all the sums
+    // once per component.)
     let mut sums = [[T::zero(); QUERY_LANES]; MAX_QUANTITIES];
     for row in (0..layout.nz).filter(|_| quantities > 0) {
         for first in (0..layout.nx).step_by(QUERY_LANES) {
-            phases.anchor(waves.components, &layout, row, first, time);
-            for (k, pair) in (0..n).zip(waves_data.chunks_exact_mut(2)) {
-                let (sin, cos) = phases.next_chunk(k);
-                (pair[0], pair[1]) = (cos, sin);
-            }
-            let waves_data = &waves_data[..2 * n];
+            let elevations = phases.at(waves.components, &layout, (row, first), time, waves.mean_level);
+            let waves_data = &phases.waves[..2 * n];
             for (level, level_sums) in sums[..quantities].chunks_exact_mut(per_level).enumerate() {
                 let (with_cos, with_sin) = level_sums.split_at_mut(cos_planes);
                 let q = level * per_level;
@@ -364,7 +352,10 @@ pub(crate) fn sample_airy<'d, T: Real>(
                 weighted_sums(waves_data, 1, table_data, quantities, q + cos_planes, with_sin);
             }
             for l in 0..QUERY_LANES.min(layout.nx - first) {
-                let out = &mut records_data[(row * layout.nx + first + l) * record + 1..][..quantities];
+                let (elevation, out) = records_data[(row * layout.nx + first + l) * record..][..record]
+                    .split_first_mut()
+                    .expect("a record holds its elevation");
+                *elevation = elevations[l];
                 for (o, sum) in out.iter_mut().zip(sums.iter()) {
                     *o = sum[l];
                 }
@@ -399,21 +390,29 @@ pub(crate) fn sample_airy<'d, T: Real>(
 /// Nodes between the direct phases of [`Phases::anchor`] (a multiple of the lanes).
 const PHASE_ANCHOR: usize = 16 * QUERY_LANES;
 
-/// Floats per component in [`Phases`].
-const PHASE_FLOATS: usize = 2 * QUERY_LANES + 4;
+/// Floats per component in [`Phases`]'s steps.
+const PHASE_FLOATS: usize = 2 * QUERY_LANES + 2;
 
 /// Each component's phase along a row of nodes by rotation, in place of a sine and a cosine
-/// per node: per component `cos lα`, `sin lα` for the lanes `l` (`α = k d_x h`, the phase
-/// step between nodes), `cos 8α`, `sin 8α`, and `(cos θ, sin θ)` at the next run's first
-/// node. Every [`PHASE_ANCHOR`] nodes the walk restarts from the direct value; between, the
-/// rounding grows by about an ulp per run of eight nodes.
+/// per node: per component the steps `cos lα`, `sin lα` for the lanes `l` (`α = k d_x h`, the
+/// phase step between nodes) and `cos 8α`, `sin 8α`; and in `waves`, its `cos θ` and
+/// `sin θ` at the current run of eight nodes, each lane turned by `8α` per run. Every
+/// [`PHASE_ANCHOR`] nodes the walk restarts from the direct value; between, the rounding
+/// grows by about an ulp per run of eight nodes.
 struct Phases<'p, T> {
-    data: &'p mut [T],
+    steps: &'p mut [T],
+    /// Per component, `cos θ` then `sin θ` at the current run's eight nodes.
+    waves: &'p mut [[T; QUERY_LANES]],
 }
 
 impl<'p, T: Real> Phases<'p, T> {
-    fn new(components: &[WaveComponent<T>], layout: &Layout<T>, data: &'p mut [T]) -> Self {
-        for (c, p) in components.iter().zip(data.chunks_exact_mut(PHASE_FLOATS)) {
+    fn new(
+        components: &[WaveComponent<T>],
+        layout: &Layout<T>,
+        steps: &'p mut [T],
+        waves: &'p mut [[T; QUERY_LANES]],
+    ) -> Self {
+        for (c, p) in components.iter().zip(steps.chunks_exact_mut(PHASE_FLOATS)) {
             // The phase step between nodes of a row: `k (d · û) h`, `û` the grid's first axis.
             let along = c.direction.x * layout.heading[0] + c.direction.y * layout.heading[1];
             let alpha = c.wavenumber * along * layout.spacing;
@@ -422,36 +421,70 @@ impl<'p, T: Real> Phases<'p, T> {
             }
             (p[2 * QUERY_LANES + 1], p[2 * QUERY_LANES]) = trig::sin_cos(alpha * T::of_i32(QUERY_LANES as i32));
         }
-        Self { data }
+        Self { steps, waves }
     }
 
-    /// Every component directly at node `first` of `row`, when the walk along the row is
-    /// there: at its start, and every [`PHASE_ANCHOR`] nodes after, so that the rounding of
-    /// the rotations does not grow with the row's length.
-    fn anchor(&mut self, components: &[WaveComponent<T>], layout: &Layout<T>, row: usize, first: usize, time: T) {
-        if !first.is_multiple_of(PHASE_ANCHOR) {
-            return;
-        }
-        let (x, z) = layout.node(first, row);
-        for (c, p) in components.iter().zip(self.data.chunks_exact_mut(PHASE_FLOATS)) {
-            let (sin, cos) = trig::sin_cos(c.phase_at(x, z, time));
-            (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]) = (cos, sin);
-        }
-    }
-
-    /// Component `k`'s `(sin θ, cos θ)` at the next eight nodes of the row, by lane.
+    /// Every component's `cos θ`, `sin θ` at the eight nodes from `first` in `row`, in
+    /// `waves`: directly at the row's start and every [`PHASE_ANCHOR`] nodes after (so that
+    /// the rounding of the rotations does not grow with the row's length), else the last
+    /// run's turned by `8α`. Returns the elevations there, `η̄ + Σ aᵢ cos θᵢ`.
+    ///
+    /// The elevation's sum, in the components' order, also keeps the compiler from
+    /// vectorising the turn across components (gathering each component's values, three
+    /// times the instructions) instead of across the lanes.
     #[inline(always)]
-    fn next_chunk(&mut self, k: usize) -> ([T; QUERY_LANES], [T; QUERY_LANES]) {
-        let p = &mut self.data[k * PHASE_FLOATS..(k + 1) * PHASE_FLOATS];
-        let (c0, s0) = (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]);
-        let (mut sin, mut cos) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
-        for l in 0..QUERY_LANES {
-            cos[l] = c0 * p[l] - s0 * p[QUERY_LANES + l];
-            sin[l] = s0 * p[l] + c0 * p[QUERY_LANES + l];
+    fn at(
+        &mut self,
+        components: &[WaveComponent<T>],
+        layout: &Layout<T>,
+        (row, first): (usize, usize),
+        time: T,
+        mean_level: T,
+    ) -> [T; QUERY_LANES] {
+        let mut elevations = [mean_level; QUERY_LANES];
+        let each = components.iter().zip(self.steps.chunks_exact(PHASE_FLOATS)).zip(self.waves.chunks_exact_mut(2));
+        if first.is_multiple_of(PHASE_ANCHOR) {
+            let (x, z) = layout.node(first, row);
+            for ((c, p), pair) in each {
+                let (s0, c0) = trig::sin_cos(c.phase_at(x, z, time));
+                let (mut cos, mut sin) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
+                for l in 0..QUERY_LANES {
+                    cos[l] = c0 * p[l] - s0 * p[QUERY_LANES + l];
+                    sin[l] = s0 * p[l] + c0 * p[QUERY_LANES + l];
+                }
+                add_turned(&mut elevations, c.amplitude, [cos, sin], pair);
+            }
+            return elevations;
         }
-        let (c8, s8) = (p[2 * QUERY_LANES], p[2 * QUERY_LANES + 1]);
-        (p[2 * QUERY_LANES + 2], p[2 * QUERY_LANES + 3]) = (c0 * c8 - s0 * s8, s0 * c8 + c0 * s8);
-        (sin, cos)
+        for ((c, p), pair) in each {
+            let (c8, s8) = (p[2 * QUERY_LANES], p[2 * QUERY_LANES + 1]);
+            let (last_cos, last_sin) = (pair[0], pair[1]);
+            let (mut cos, mut sin) = ([T::zero(); QUERY_LANES], [T::zero(); QUERY_LANES]);
+            for l in 0..QUERY_LANES {
+                cos[l] = last_cos[l] * c8 - last_sin[l] * s8;
+                sin[l] = last_sin[l] * c8 + last_cos[l] * s8;
+            }
+            add_turned(&mut elevations, c.amplitude, [cos, sin], pair);
+        }
+        elevations
+    }
+}
+
+/// A component's `cos θ`, `sin θ` at a run's nodes to its `pair` in [`Phases`]'s `waves`, and
+/// `amplitude · cos θ` added to the elevations: from locals, so that the stores are whole
+/// vectors and the amplitude is not read again after each (the compiler cannot tell that
+/// the stores leave it alone).
+#[inline(always)]
+fn add_turned<T: Real>(
+    elevations: &mut [T; QUERY_LANES],
+    amplitude: T,
+    [cos, sin]: [[T; QUERY_LANES]; 2],
+    pair: &mut [[T; QUERY_LANES]],
+) {
+    pair[0] = cos;
+    pair[1] = sin;
+    for l in 0..QUERY_LANES {
+        elevations[l] += amplitude * cos[l];
     }
 }
 
@@ -560,11 +593,12 @@ fn fill_table<T: Real>(
     }
 }
 
-/// A point's cell: where its four nodes' records begin (`(i, j)`, `(i+1, j)`, `(i, j+1)`,
-/// `(i+1, j+1)`) and their bilinear weights.
+/// A point's cell: where the record of its first node `(i, j)` begins (the others,
+/// `(i+1, j)`, `(i, j+1)`, `(i+1, j+1)`, follow from it: [`SampledWaves::corners`]) and the
+/// four nodes' bilinear weights.
 #[derive(Clone, Copy)]
 struct Cell<T> {
-    records: [usize; 4],
+    first: usize,
     weights: [T; 4],
 }
 
@@ -588,40 +622,42 @@ fn bilinear<T: Real>(u: T, v: T) -> [T; 4] {
 /// ends, one level `Δ` apart downwards (`dζ/dt = −Δ`).
 #[inline(always)]
 fn hermite<T: Real>(t: T, spacing: T, p0: T, s0: T, p1: T, s1: T) -> T {
-    hermite_with(&hermite_basis(t), spacing, p0, s0, p1, s1)
+    hermite_with(&hermite_basis(t, spacing), p0, s0, p1, s1)
 }
 
-/// The cubic Hermite basis at `t`: `[h₀₀, h₀₁, h₁₀, h₁₁]`.
+/// The cubic Hermite basis at `t` with the slopes' weights scaled to slopes in `ζ` over
+/// levels `Δ` apart downwards: `[h₀₀, h₀₁, −Δ h₁₀, −Δ h₁₁]`.
 #[inline(always)]
-fn hermite_basis<T: Real>(t: T) -> [T; 4] {
+fn hermite_basis<T: Real>(t: T, spacing: T) -> [T; 4] {
     let (t2, t3) = (t * t, t * t * t);
     let (two, three) = (T::lit(2.0), T::lit(3.0));
-    [two * t3 - three * t2 + T::one(), three * t2 - two * t3, t3 - two * t2 + t, t3 - t2]
+    let (h10, h11) = (t3 - two * t2 + t, t3 - t2);
+    [two * t3 - three * t2 + T::one(), three * t2 - two * t3, -spacing * h10, -spacing * h11]
 }
 
-/// [`hermite`] from its basis at `t` ([`hermite_basis`]).
+/// [`hermite`] from its basis at `t` ([`hermite_basis`]): `(h₀₀ p₀ + h₀₁ p₁) + (m₁₀ s₀ + m₁₁ s₁)`.
 #[inline(always)]
-fn hermite_with<T: Real>([h00, h01, h10, h11]: &[T; 4], spacing: T, p0: T, s0: T, p1: T, s1: T) -> T {
-    *h00 * p0 + *h01 * p1 - spacing * (*h10 * s0 + *h11 * s1)
+fn hermite_with<T: Real>([h00, h01, m10, m11]: &[T; 4], p0: T, s0: T, p1: T, s1: T) -> T {
+    (*h00 * p0 + *h01 * p1) + (*m10 * s0 + *m11 * s1)
 }
 
 /// Values per level of a grid holding both the linear pressure and the velocity.
 const BOTH_PLANES: usize = PRESSURE_PLANES + VELOCITY_PLANES;
 
-/// Quantity `q` of eight lanes' runs over two levels (its value at `q`, its slope at `q + 1`,
-/// the lower level [`BOTH_PLANES`] after), by [`hermite_with`] with each lane's basis.
+/// Every quantity of a lane's run over two levels (each value followed by its slope, the
+/// lower level [`BOTH_PLANES`] after), by [`hermite_with`] with the lane's basis:
+/// `out[q / 2]` for the quantity at `q`. Values and slopes are weighted where they lie and
+/// each pair summed after, so the run is read as it is, in vector code.
 #[inline(always)]
-fn profile_lanes<T: Real>(
-    runs: &[[T; 2 * BOTH_PLANES]; QUERY_LANES],
-    basis: &[[T; 4]; QUERY_LANES],
-    spacing: T,
-    q: usize,
-) -> [T; QUERY_LANES] {
-    let mut out = [T::zero(); QUERY_LANES];
-    for l in 0..QUERY_LANES {
-        let r = &runs[l];
-        const P: usize = BOTH_PLANES;
-        out[l] = hermite_with(&basis[l], spacing, r[q], r[q + 1], r[P + q], r[P + q + 1]);
+fn profiles_of_run<T: Real>(run: &[T; 2 * BOTH_PLANES], [h00, h01, m10, m11]: &[T; 4]) -> [T; BOTH_PLANES / 2] {
+    let mut weighted = [T::zero(); BOTH_PLANES];
+    for i in 0..BOTH_PLANES {
+        let (upper, lower) = if i % 2 == 0 { (*h00, *h01) } else { (*m10, *m11) };
+        weighted[i] = upper * run[i] + lower * run[BOTH_PLANES + i];
+    }
+    let mut out = [T::zero(); BOTH_PLANES / 2];
+    for q in 0..BOTH_PLANES / 2 {
+        out[q] = weighted[2 * q] + weighted[2 * q + 1];
     }
     out
 }
@@ -649,7 +685,7 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     #[inline(always)]
     fn cell(&self, x: T, z: T) -> Cell<T> {
         let (i, j, fu, fv) = self.position(x, z);
-        Cell { records: self.corners(self.first_record(i, j)), weights: bilinear(fu, fv) }
+        Cell { first: self.first_record(i, j), weights: bilinear(fu, fv) }
     }
 
     /// The cell `(i, j)` of `(x, z)` and the position `(u, v) ∈ [0, 1]²` in it, clamped to
@@ -772,11 +808,10 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         for l in 0..QUERY_LANES {
             let start = self.level_offset(m[l]);
             let w = [weights[0][l], weights[1][l], weights[2][l], weights[3][l]];
-            let records = self.corners(first[l]);
             let run = match self.per_level {
-                8 => self.run::<16>(&records, start, &w),
-                6 => pad(self.run::<12>(&records, start, &w)),
-                _ => pad(self.run::<4>(&records, start, &w)),
+                8 => self.run::<16>(first[l], start, &w),
+                6 => pad(self.run::<12>(first[l], start, &w)),
+                _ => pad(self.run::<4>(first[l], start, &w)),
             };
             for q in 0..N {
                 upper[q][l] = run[offset + q];
@@ -810,7 +845,7 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         if !wet.iter().any(|&w| w) {
             let top = self.level_offset(0) + velocity;
             for (l, u) in velocities.iter_mut().enumerate() {
-                let run = self.run::<VELOCITY_PLANES>(&self.corners(first[l]), top, &weights_of(l));
+                let run = self.run::<VELOCITY_PLANES>(first[l], top, &weights_of(l));
                 *u = Vector3::new(run[0], run[4], run[2]) + self.current;
             }
             return;
@@ -824,21 +859,22 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         let (m, t) = self.levels_lanes(&zeta);
         let mut runs = [[T::zero(); 2 * BOTH_PLANES]; QUERY_LANES];
         for (l, run) in runs.iter_mut().enumerate() {
-            *run = self.run::<{ 2 * BOTH_PLANES }>(&self.corners(first[l]), self.level_offset(m[l]), &weights_of(l));
+            *run = self.run::<{ 2 * BOTH_PLANES }>(first[l], self.level_offset(m[l]), &weights_of(l));
         }
-        let mut basis = [[T::zero(); 4]; QUERY_LANES];
+        // The basis by its four weights across the lanes (vector code), read per lane.
+        let mut basis = [[T::zero(); QUERY_LANES]; 4];
         for l in 0..QUERY_LANES {
-            basis[l] = hermite_basis(t[l]);
+            let weights = hermite_basis(t[l], self.level_spacing);
+            for (b, w) in basis.iter_mut().zip(weights) {
+                b[l] = w;
+            }
         }
-        let profile = |q: usize| profile_lanes(&runs, &basis, self.level_spacing, q);
-        let (ux, uz, uy) = (profile(velocity), profile(velocity + 2), profile(velocity + 4));
+        let (ux, uy, uz) = (velocity / 2, velocity / 2 + 2, velocity / 2 + 1);
         for l in 0..QUERY_LANES {
-            velocities[l] = Vector3::new(ux[l], uy[l], uz[l]) + self.current;
-        }
-        let dynamic = profile(pressure);
-        for l in 0..QUERY_LANES {
+            let profiles = profiles_of_run(&runs[l], &[basis[0][l], basis[1][l], basis[2][l], basis[3][l]]);
+            velocities[l] = Vector3::new(profiles[ux], profiles[uy], profiles[uz]) + self.current;
             if wet[l] {
-                heads[l] = ((heads[l] + eta[l]) - dynamic[l]).min(T::zero());
+                heads[l] = ((heads[l] + eta[l]) - profiles[pressure / 2]).min(T::zero());
             }
         }
     }
@@ -851,15 +887,31 @@ impl<'d, T: Real> SampledWaves<'d, T> {
 
     /// `R` values from `start` of the four records, weighted.
     #[inline(always)]
-    fn run<const R: usize>(&self, records: &[usize; 4], start: usize, weights: &[T; 4]) -> [T; R] {
+    fn run<const R: usize>(&self, first: usize, start: usize, weights: &[T; 4]) -> [T; R] {
         let mut out = [T::zero(); R];
-        for (&record, &w) in records.iter().zip(weights) {
-            let values: &[T; R] = self.data[record + start..record + start + R].try_into().expect("R values");
+        for (values, &w) in self.corner_values::<R>(first, start).into_iter().zip(weights) {
             for q in 0..R {
                 out[q] += w * values[q];
             }
         }
         out
+    }
+
+    /// `R` values from `start` of each of the four records of the cell whose first record is
+    /// at `first`, in [`SampledWaves::corners`]' order. A row's two nodes are one record
+    /// apart: one slice of both, one bounds check (its split leaves the second node exactly
+    /// `R` values, and `R ≤ record` is checked once, outside the lanes' loops).
+    #[inline(always)]
+    fn corner_values<const R: usize>(&self, first: usize, start: usize) -> [&[T; R]; 4] {
+        let pair = |at: usize| {
+            let both = &self.data[at + start..][..self.record + R];
+            let (left, right) = both.split_at(self.record);
+            let left: &[T; R] = left[..R].try_into().expect("R values");
+            let right: &[T; R] = right.try_into().expect("R values");
+            (left, right)
+        };
+        let ((a, b), (c, d)) = (pair(first), pair(first + self.nx * self.record));
+        [a, b, c, d]
     }
 
     /// [`hermite`] in lanes.
@@ -888,7 +940,7 @@ impl<'d, T: Real> SampledWaves<'d, T> {
     #[inline(always)]
     fn elevation_in(&self, x: T, z: T) -> T {
         let cell = self.cell(x, z);
-        self.run::<1>(&cell.records, 0, &cell.weights)[0]
+        self.run::<1>(cell.first, 0, &cell.weights)[0]
     }
 
     /// The velocity at a point `height` above the surface, from the samples.
@@ -899,8 +951,8 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         let eta = (y - self.mean_level) - height;
         let (m, t) = self.level(stretched_depth(height, eta, self.depth));
         let at = self.level_offset(m as usize) + offset;
-        let upper = self.run::<VELOCITY_PLANES>(&cell.records, at, &cell.weights);
-        let lower = self.run::<VELOCITY_PLANES>(&cell.records, at + self.per_level, &cell.weights);
+        let upper = self.run::<VELOCITY_PLANES>(cell.first, at, &cell.weights);
+        let lower = self.run::<VELOCITY_PLANES>(cell.first, at + self.per_level, &cell.weights);
         let d = self.level_spacing;
         let u = |q: usize| hermite(t, d, upper[q], upper[q + 1], lower[q], lower[q + 1]);
         Vector3::new(u(0), u(4), u(2)) + self.current
