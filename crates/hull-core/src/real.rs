@@ -55,6 +55,17 @@ pub trait Real: RealField + Copy + sealed::Sealed {
 
     /// `2ⁿ` for an integral `n` in `[−120, 120]`, from its exponent bits.
     fn pow2i(n: Self) -> Self;
+
+    /// Whether `self` is finite, as `self − self = 0` (NaN for an infinite or NaN `self`):
+    /// the same answer as `is_finite`, for code in lanes. `is_finite`, and `x < 0 &&
+    /// x.is_finite()`, compile to class tests in integer code, about ten instructions per
+    /// lane, where this is a vector subtraction and compare.
+    #[inline(always)]
+    // `x − x` is the point: it is 0 exactly for the finite `x`.
+    #[allow(clippy::eq_op)]
+    fn is_finite_in_lanes(self) -> bool {
+        self - self == Self::zero()
+    }
 }
 
 impl Real for f32 {
@@ -144,6 +155,19 @@ mod sealed {
 #[cfg(test)]
 mod tests {
     use super::Real;
+
+    #[test]
+    fn finite_in_lanes_is_is_finite() {
+        let specials = [0.0f64, -0.0, 1.0, -1.0, f64::MIN_POSITIVE, -f64::MIN_POSITIVE, 5e-324, -5e-324];
+        let ends = [f64::MAX, f64::MIN, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN, 1e300, -1e300];
+        for x in specials.into_iter().chain(ends) {
+            assert_eq!(x.is_finite_in_lanes(), x.is_finite(), "f64 {x:e}");
+        }
+        let ends = [f32::MAX, f32::MIN, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 1e-45, -1e-45, f32::MIN_POSITIVE];
+        for x in specials.map(|x| x as f32).into_iter().chain(ends) {
+            assert_eq!(x.is_finite_in_lanes(), x.is_finite(), "f32 {x:e}");
+        }
+    }
 
     #[test]
     fn conversions_are_exact_where_they_can_be() {

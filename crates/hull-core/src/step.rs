@@ -624,7 +624,9 @@ fn velocities_of_group<T: Real, W: WaterSurface<T> + ?Sized>(
 #[inline(always)]
 fn to_body_lanes<T: Real>(r: &Matrix3<T>, u: &[Vector3<T>; LANES], out: &mut [Vector3<T>]) -> Option<usize> {
     // One test of all the lanes (vector code), and the search only when one fails.
-    let finite = u[..out.len()].iter().fold(true, |all, u| all & u.x.is_finite() & u.y.is_finite() & u.z.is_finite());
+    let finite = u[..out.len()]
+        .iter()
+        .fold(true, |all, u| all & u.x.is_finite_in_lanes() & u.y.is_finite_in_lanes() & u.z.is_finite_in_lanes());
     if !finite {
         return u.iter().position(|u| !u.iter().all(|c| c.is_finite()));
     }
@@ -769,7 +771,7 @@ impl<'a, T: Real> BodyFrame<'a, T> {
                 *h = heights_above_surface(com_ws.y, &y, h);
                 water.pressure_head_lanes(&world_x, &world_y, &world_z, time, h)?;
             }
-            finite &= h.iter().all(|h| h.is_finite());
+            finite &= h.iter().fold(true, |all, h| all & h.is_finite_in_lanes());
         }
         // The last few vertices one by one; their velocities, if wanted, are pending.
         let mut rest_points = [Point3::origin(); LANES];

@@ -641,6 +641,13 @@ fn hermite_with<T: Real>([h00, h01, m10, m11]: &[T; 4], p0: T, s0: T, p1: T, s1:
     (*h00 * p0 + *h01 * p1) + (*m10 * s0 + *m11 * s1)
 }
 
+/// Whether a vertex's height above the surface `h` puts it under water, and is finite
+/// ([`Real::is_finite_in_lanes`]: this is called in lanes).
+#[inline(always)]
+fn under_water<T: Real>(h: T) -> bool {
+    h < T::zero() && h.is_finite_in_lanes()
+}
+
 /// Values per level of a grid holding both the linear pressure and the velocity.
 const BOTH_PLANES: usize = PRESSURE_PLANES + VELOCITY_PLANES;
 
@@ -751,11 +758,18 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         (first, weights): (&[usize; QUERY_LANES], &[[T; QUERY_LANES]; 4]),
         out: &mut [T; QUERY_LANES],
     ) {
+        // The corners' values lane by lane (loads), then the weighted sums and the checks
+        // across the lanes (vector code).
+        let mut values = [[T::zero(); QUERY_LANES]; 4];
         for l in 0..QUERY_LANES {
             let [a, b, c, d] = self.corners(first[l]).map(|at| self.data[at]);
+            (values[0][l], values[1][l], values[2][l], values[3][l]) = (a, b, c, d);
+        }
+        for l in 0..QUERY_LANES {
+            let [a, b, c, d] = [values[0][l], values[1][l], values[2][l], values[3][l]];
             let e = weights[0][l] * a + weights[1][l] * b + weights[2][l] * c + weights[3][l] * d;
             // A non-finite coordinate reads the edge; answer NaN, as the direct sums would.
-            out[l] = if x[l].is_finite() & z[l].is_finite() { e } else { T::lit(f64::NAN) };
+            out[l] = if x[l].is_finite_in_lanes() & z[l].is_finite_in_lanes() { e } else { T::lit(f64::NAN) };
         }
     }
 
@@ -839,7 +853,7 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         // Loop by loop over the lanes: `array::from_fn` here stays a call per lane.
         let mut wet = [false; QUERY_LANES];
         for l in 0..QUERY_LANES {
-            wet[l] = heads[l] < T::zero() && heads[l].is_finite();
+            wet[l] = under_water(heads[l]);
         }
         let weights_of = |l: usize| [weights[0][l], weights[1][l], weights[2][l], weights[3][l]];
         if !wet.iter().any(|&w| w) {
@@ -993,7 +1007,7 @@ impl<T: Real> WaterSurface<T> for SampledWaves<'_, T> {
     ) -> Result<(), WaterError> {
         self.check_time(time)?;
         let Some(offset) = self.pressure else { return Ok(()) };
-        let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| heads[l] < T::zero() && heads[l].is_finite());
+        let wet: [bool; QUERY_LANES] = core::array::from_fn(|l| under_water(heads[l]));
         if !wet.iter().any(|&w| w) {
             return Ok(());
         }
