@@ -273,8 +273,8 @@ pub(crate) fn sample_airy<'d, T: Real>(
     let nodes = layout.nx * layout.nz;
     // Each component's phase walks along the rows by rotation (`Phases`), kept at the end of
     // `data` with each component's `cos θ`, `sin θ` at the current run of eight nodes; the
-    // elevations go to its first `nodes` entries for now, and to the records once their size
-    // is known.
+    // elevations go to its first `nodes` entries, which are the records when there are no
+    // levels (otherwise the second pass writes each record whole).
     let phase_room = n.saturating_mul(PHASE_FLOATS + 2 * QUERY_LANES);
     if data.len() < nodes.saturating_add(phase_room) {
         return Ok(None);
@@ -387,7 +387,7 @@ pub(crate) fn sample_airy<'d, T: Real>(
     }))
 }
 
-/// Nodes between the direct phases of [`Phases::anchor`] (a multiple of the lanes).
+/// Nodes between the direct phases of [`Phases::at`] (a multiple of the lanes).
 const PHASE_ANCHOR: usize = 16 * QUERY_LANES;
 
 /// Floats per component in [`Phases`]'s steps.
