@@ -899,7 +899,8 @@ impl<'d, T: Real> SampledWaves<'d, T> {
         1 + m * self.per_level
     }
 
-    /// `R` values from `start` of the four records, weighted.
+    /// `R` values from `start` of the four records of the cell whose first record is at
+    /// `first` ([`SampledWaves::corner_values`]), weighted.
     #[inline(always)]
     fn run<const R: usize>(&self, first: usize, start: usize, weights: &[T; 4]) -> [T; R] {
         let mut out = [T::zero(); R];
@@ -924,7 +925,8 @@ impl<'d, T: Real> SampledWaves<'d, T> {
             let right: &[T; R] = right.try_into().expect("R values");
             (left, right)
         };
-        let ((a, b), (c, d)) = (pair(first), pair(first + self.nx * self.record));
+        let [row, _, next_row, _] = self.corners(first);
+        let ((a, b), (c, d)) = (pair(row), pair(next_row));
         [a, b, c, d]
     }
 
